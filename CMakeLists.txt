@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(goalbench VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GOALBENCH_NATIVE "Build for this machine's CPU (-march=native)" ON)
+option(GOALBENCH_TESTS "Build the tests" ON)
+option(GOALBENCH_BENCH "Build the Google Benchmark microbenchmarks" ON)
+
+add_compile_options(-Wall -Wextra)
+if(GOALBENCH_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+find_package(urdfdom REQUIRED)
+find_package(assimp 5.2 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+
+# Where the project's own assets and the shared reference data live, for defaults and tests.
+set(GOALBENCH_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
+set(GOALBENCH_REFERENCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/reference-assets"
+    CACHE PATH "Reference robot data (Gymnasium-Robotics MJCF, Panda URDF)")
+
+add_subdirectory(physics)
+add_subdirectory(robots)
+add_subdirectory(tasks)
+add_subdirectory(bench)
+add_subdirectory(apps)
+
+if(GOALBENCH_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,8 @@
+# physics: the scene description (data) and the backends that compile and step it.
+add_library(goalbench_physics
+  src/scene.cpp
+  src/world.cpp
+  bullet/bullet_world.cpp
+  bullet/drive_constraints.cpp)
+target_include_directories(goalbench_physics PUBLIC include PRIVATE bullet)
+target_link_libraries(goalbench_physics PUBLIC Eigen3::Eigen PRIVATE PkgConfig::BULLET)

@@ -1,0 +1,731 @@
+// The Bullet backend: articulations become btMultiBody trees (fixed links merged into their
+// moving parent), bodies become btRigidBody, welds and joint damping become solver rows
+// (drive_constraints.hpp), servos apply joint torques at every physics step.
+//
+// Exact save/restore: the only state Bullet keeps besides positions and velocities is its contact
+// cache (persistent manifolds, overlapping pairs). It is dropped at the start of every step() call
+// and rebuilt in a fixed order (a simple broadphase, no sleeping, no randomised solver order), so
+// the State vector alone determines what follows.
+#include "bullet_world.hpp"
+
+#include "drive_constraints.hpp"
+
+#include <BulletCollision/BroadphaseCollision/btSimpleBroadphase.h>
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
+#include <BulletCollision/CollisionDispatch/btManifoldResult.h>
+#include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btCapsuleShape.h>
+#include <BulletCollision/CollisionShapes/btCompoundShape.h>
+#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
+#include <BulletCollision/CollisionShapes/btCylinderShape.h>
+#include <BulletCollision/CollisionShapes/btSphereShape.h>
+#include <BulletCollision/CollisionShapes/btStaticPlaneShape.h>
+#include <BulletDynamics/Dynamics/btRigidBody.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+static_assert(sizeof(btScalar) == sizeof(double), "goalbench links Bullet's float64 build");
+
+namespace goalbench::physics {
+namespace {
+
+using bullet::JointDamperConstraint;
+using bullet::SoftWeldConstraint;
+
+// Collision margin of every shape: small, as MuJoCo's geom margin of 1 mm, so that boxes keep
+// their corners and hulls do not grow.
+constexpr double kMargin = 0.001;
+// MuJoCo's default impedance at rest (solimp dmax); the weld's softness comes from it.
+constexpr double kWeldImpedance = 0.95;
+
+btVector3 bt(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+btQuaternion bt(const Quat& q) { return {q.x(), q.y(), q.z(), q.w()}; }
+btTransform bt(const Pose& p) { return btTransform(bt(p.orientation), bt(p.position)); }
+Vec3 eig(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+Quat eig(const btQuaternion& q) { return Quat(q.w(), q.x(), q.y(), q.z()); }
+Pose eig(const btTransform& t) { return {eig(t.getOrigin()), eig(t.getRotation())}; }
+
+// MuJoCo combines the frictions of two geoms by taking the larger one.
+btScalar larger_friction(const btCollisionObject* a, const btCollisionObject* b) {
+  return std::max(a->getFriction(), b->getFriction());
+}
+btScalar larger_rolling(const btCollisionObject* a, const btCollisionObject* b) {
+  return std::max(a->getRollingFriction(), b->getRollingFriction());
+}
+btScalar larger_spinning(const btCollisionObject* a, const btCollisionObject* b) {
+  return std::max(a->getSpinningFriction(), b->getSpinningFriction());
+}
+
+// Mass properties gathered in one frame, then put in their principal frame (Bullet wants a
+// diagonal inertia in the body's own frame).
+struct MassProperties {
+  double mass = 0;
+  Vec3 com = Vec3::Zero();
+  Mat3 inertia = Mat3::Zero();  // about com
+
+  void add(const Inertial& in, const Pose& frame) {
+    if (in.mass <= 0) return;
+    const Vec3 c = frame.apply(in.com);
+    const Mat3 R = frame.orientation.toRotationMatrix();
+    const Mat3 I = R * in.inertia * R.transpose();
+    const double total = mass + in.mass;
+    const Vec3 new_com = (mass * com + in.mass * c) / total;
+    auto shifted = [&](const Mat3& Ic, double m, const Vec3& p) {
+      const Vec3 d = p - new_com;
+      return Mat3(Ic + m * (d.squaredNorm() * Mat3::Identity() - d * d.transpose()));
+    };
+    inertia = shifted(inertia, mass, com) + shifted(I, in.mass, c);
+    com = new_com;
+    mass = total;
+  }
+
+  // The principal frame (pose in the gathering frame) and the principal moments.
+  std::pair<Pose, Vec3> principal() const {
+    Eigen::SelfAdjointEigenSolver<Mat3> eig(inertia);
+    Mat3 axes = eig.eigenvectors();
+    if (axes.determinant() < 0) axes.col(2) = -axes.col(2);
+    Vec3 moments = eig.eigenvalues().cwiseMax(1e-9);
+    Pose frame{com, Quat(axes).normalized()};
+    return {frame, moments};
+  }
+};
+
+// What one Bullet collision object / dynamic unit gathers from the description.
+struct Gathered {
+  MassProperties mass;
+  std::vector<std::pair<const Shape*, Pose>> shapes;  // shape and its pose in the owner's frame
+  Material material;
+  bool has_material = false;
+
+  void add_shapes(const std::vector<Shape>& list, const Pose& frame) {
+    for (const Shape& s : list) {
+      shapes.emplace_back(&s, frame * s.local);
+      const Material& m = s.material;
+      if (!has_material) {
+        material = m;
+        has_material = true;
+      } else {  // one Bullet object has one material: keep the larger values, as MuJoCo combines
+        material.sliding_friction = std::max(material.sliding_friction, m.sliding_friction);
+        material.torsional_friction = std::max(material.torsional_friction, m.torsional_friction);
+        material.rolling_friction = std::max(material.rolling_friction, m.rolling_friction);
+        material.restitution = std::max(material.restitution, m.restitution);
+      }
+    }
+  }
+};
+
+struct ArticulationData {
+  std::unique_ptr<btMultiBody> body;
+  std::vector<int> owner;        // description link -> Bullet link (-1 = base)
+  std::vector<Pose> in_owner;    // description link frame in the owner's description frame
+  std::vector<Pose> principal;   // per Bullet link + 1 (index 0 = base): owner frame -> Bullet frame
+  std::vector<int> moving;       // description links with a joint, in Bullet link order
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
+  std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
+};
+
+struct BodyData {
+  std::unique_ptr<btRigidBody> body;
+  Pose principal;  // Bullet's centre-of-mass frame in the body frame
+};
+
+class BulletWorld final : public World {
+ public:
+  explicit BulletWorld(const Scene& scene);
+  ~BulletWorld() override;
+
+  const Scene& scene() const override { return scene_; }
+  std::string_view backend_name() const override { return "bullet"; }
+  void step(int n) override;
+  double time() const override { return time_; }
+
+  void set_servo_control(int servo, double control) override;
+  double servo_control(int servo) const override { return controls_.at(servo); }
+  void set_weld_target(int weld, const Pose& target) override;
+  Pose weld_target(int weld) const override { return weld_targets_.at(weld); }
+
+  Pose frame_pose(const FrameRef& frame) const override;
+  Twist frame_velocity(const FrameRef& frame, const Vec3& offset) const override;
+  double joint_position(int articulation, int link) const override;
+  double joint_velocity(int articulation, int link) const override;
+  std::vector<Contact> contacts() const override;
+
+  void set_joint_state(int articulation, int link, double position, double velocity) override;
+  void set_body_state(int body, const Pose& pose, const Twist& velocity) override;
+
+  State save() const override;
+  void restore(const State& state) override;
+
+ private:
+  btCollisionShape* make_shape(const Shape& shape, const std::string& owner);
+  btCollisionShape* make_owner_shape(const Gathered& g, const Pose& principal, const std::string& owner);
+  void configure_object(btCollisionObject* object, const Material& m, FrameRef ref);
+  void build_articulation(int index);
+  void build_body(int index);
+  int bullet_link(int articulation, int link, const char* what) const;
+  void update_kinematics(int articulation);
+  void drop_contact_caches();
+  std::size_t state_size() const;
+
+  Scene scene_;
+  std::unique_ptr<btDefaultCollisionConfiguration> configuration_;
+  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<btSimpleBroadphase> broadphase_;
+  std::unique_ptr<btMultiBodyConstraintSolver> solver_;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world_;
+  std::unique_ptr<btOverlapFilterCallback> filter_;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes_;
+  std::vector<ArticulationData> articulations_;
+  std::vector<BodyData> bodies_;
+  std::vector<SoftWeldConstraint*> welds_;
+  std::vector<double> controls_;
+  std::vector<Pose> weld_targets_;
+  double time_ = 0;
+  // Scratch for kinematics and velocities, sized once.
+  mutable btAlignedObjectArray<btQuaternion> scratch_q_;
+  mutable btAlignedObjectArray<btVector3> scratch_v_;
+  mutable std::vector<btVector3> scratch_omega_, scratch_vel_;
+};
+
+// Pairs the description excludes, and static-with-static, never reach the narrow phase.
+class ExclusionFilter : public btOverlapFilterCallback {
+ public:
+  explicit ExclusionFilter(std::vector<std::pair<FrameRef, FrameRef>> excluded) : excluded_(std::move(excluded)) {}
+
+  bool needBroadphaseCollision(btBroadphaseProxy* p0, btBroadphaseProxy* p1) const override {
+    if (!(p0->m_collisionFilterGroup & p1->m_collisionFilterMask) ||
+        !(p1->m_collisionFilterGroup & p0->m_collisionFilterMask))
+      return false;
+    const auto* a = static_cast<const btCollisionObject*>(p0->m_clientObject);
+    const auto* b = static_cast<const btCollisionObject*>(p1->m_clientObject);
+    const FrameRef fa = decode(a), fb = decode(b);
+    for (const auto& [x, y] : excluded_)
+      if ((x == fa && y == fb) || (x == fb && y == fa)) return false;
+    // Links of one multibody: btMultiBodyLinkCollider decides (self-collision, parent/child).
+    if (const auto* la = btMultiBodyLinkCollider::upcast(a))
+      if (const auto* lb = btMultiBodyLinkCollider::upcast(b))
+        if (la->m_multiBody == lb->m_multiBody) return la->checkCollideWithOverride(b);
+    return true;
+  }
+
+  // Every collider carries its FrameRef: user index = kind * 2^20 + owner, user index 2 = link.
+  static FrameRef decode(const btCollisionObject* o) {
+    const int code = o->getUserIndex();
+    return FrameRef{code >= (1 << 20) ? FrameRef::Kind::Body : FrameRef::Kind::Link, code & ((1 << 20) - 1),
+                    o->getUserIndex2()};
+  }
+
+ private:
+  std::vector<std::pair<FrameRef, FrameRef>> excluded_;
+};
+
+BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
+  gCalculateCombinedFrictionCallback = &larger_friction;
+  gCalculateCombinedRollingFrictionCallback = &larger_rolling;
+  gCalculateCombinedSpinningFrictionCallback = &larger_spinning;
+
+  configuration_ = std::make_unique<btDefaultCollisionConfiguration>();
+  dispatcher_ = std::make_unique<btCollisionDispatcher>(configuration_.get());
+  broadphase_ = std::make_unique<btSimpleBroadphase>();
+  solver_ = std::make_unique<btMultiBodyConstraintSolver>();
+  world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
+                                                      configuration_.get());
+  world_->setGravity(bt(scene_.gravity));
+  btContactSolverInfo& info = world_->getSolverInfo();
+  info.m_numIterations = scene_.solver_iterations;
+  info.m_timeStep = scene_.timestep;
+  info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
+
+  for (std::size_t i = 0; i < scene_.articulations.size(); ++i) build_articulation(static_cast<int>(i));
+  for (std::size_t i = 0; i < scene_.bodies.size(); ++i) build_body(static_cast<int>(i));
+
+  std::vector<std::pair<FrameRef, FrameRef>> excluded;
+  auto owner_ref = [&](const FrameRef& f) {
+    if (f.kind == FrameRef::Kind::Body) return f;
+    return FrameRef::of_link(f.owner, bullet_link(f.owner, f.link, "contact exclusion"));
+  };
+  for (const ContactExclusion& e : scene_.contact_exclusions) excluded.emplace_back(owner_ref(e.a), owner_ref(e.b));
+  filter_ = std::make_unique<ExclusionFilter>(std::move(excluded));
+  world_->getPairCache()->setOverlapFilterCallback(filter_.get());
+
+  controls_.assign(scene_.servos.size(), 0.0);
+  for (const TargetWeld& w : scene_.welds) {
+    ArticulationData& a = articulations_[w.articulation];
+    const int owner = a.owner[w.link];
+    const Pose link_in_bullet = a.principal[owner + 1].inverse() * a.in_owner[w.link] * w.link_offset;
+    auto weld = std::make_unique<SoftWeldConstraint>(a.body.get(), owner, bt(link_in_bullet.position),
+                                                     bt(link_in_bullet.orientation), w.time_constant,
+                                                     w.damping_ratio, kWeldImpedance);
+    welds_.push_back(weld.get());
+    world_->addMultiBodyConstraint(weld.get());
+    a.constraints.push_back(std::move(weld));
+    weld_targets_.push_back(w.initial_target);
+    welds_.back()->set_target(bt(w.initial_target.position), bt(w.initial_target.orientation));
+  }
+
+  std::size_t max_links = 1;
+  for (const auto& a : articulations_) max_links = std::max<std::size_t>(max_links, a.body->getNumLinks() + 1);
+  scratch_omega_.resize(max_links);
+  scratch_vel_.resize(max_links);
+}
+
+BulletWorld::~BulletWorld() {
+  for (auto& a : articulations_) {
+    for (auto& c : a.constraints) world_->removeMultiBodyConstraint(c.get());
+    for (auto& c : a.colliders) world_->removeCollisionObject(c.get());
+    world_->removeMultiBody(a.body.get());
+  }
+  for (auto& b : bodies_) world_->removeRigidBody(b.body.get());
+}
+
+btCollisionShape* BulletWorld::make_shape(const Shape& s, const std::string& owner) {
+  std::unique_ptr<btCollisionShape> shape;
+  switch (s.type) {
+    case ShapeType::Box: shape = std::make_unique<btBoxShape>(bt(s.size)); break;
+    case ShapeType::Sphere: shape = std::make_unique<btSphereShape>(s.size.x()); break;
+    case ShapeType::Capsule: shape = std::make_unique<btCapsuleShapeZ>(s.size.x(), 2 * s.size.y()); break;
+    case ShapeType::Cylinder:
+      shape = std::make_unique<btCylinderShapeZ>(btVector3(s.size.x(), s.size.x(), s.size.y()));
+      break;
+    case ShapeType::Plane: shape = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0); break;
+    case ShapeType::Ellipsoid: {
+      // A hull of a latitude-longitude sampling of the ellipsoid.
+      auto hull = std::make_unique<btConvexHullShape>();
+      constexpr int kRings = 12, kSegments = 24;
+      for (int i = 0; i <= kRings; ++i) {
+        const double theta = M_PI * i / kRings;
+        for (int j = 0; j < kSegments; ++j) {
+          const double phi = 2 * M_PI * j / kSegments;
+          hull->addPoint(btVector3(s.size.x() * std::sin(theta) * std::cos(phi),
+                                   s.size.y() * std::sin(theta) * std::sin(phi), s.size.z() * std::cos(theta)),
+                         false);
+        }
+      }
+      hull->recalcLocalAabb();
+      shape = std::move(hull);
+      break;
+    }
+    case ShapeType::Mesh: {
+      auto hull = std::make_unique<btConvexHullShape>();
+      for (const Vec3& v : s.mesh->vertices) hull->addPoint(bt(v.cwiseProduct(s.size)), false);
+      hull->recalcLocalAabb();
+      hull->optimizeConvexHull();
+      shape = std::move(hull);
+      break;
+    }
+  }
+  if (!shape) throw std::invalid_argument("bullet: " + owner + ": unsupported shape");
+  shape->setMargin(kMargin);
+  shapes_.push_back(std::move(shape));
+  return shapes_.back().get();
+}
+
+// One shape as it is when it sits at the Bullet frame; else a compound of all.
+btCollisionShape* BulletWorld::make_owner_shape(const Gathered& g, const Pose& principal, const std::string& owner) {
+  if (g.shapes.empty()) return nullptr;
+  const Pose to_bullet = principal.inverse();
+  if (g.shapes.size() == 1) {
+    const Pose local = to_bullet * g.shapes[0].second;
+    if (local.position.norm() < 1e-12 && local.orientation.angularDistance(Quat::Identity()) < 1e-12)
+      return make_shape(*g.shapes[0].first, owner);
+  }
+  auto compound = std::make_unique<btCompoundShape>(false, static_cast<int>(g.shapes.size()));
+  for (const auto& [shape, pose] : g.shapes) compound->addChildShape(bt(to_bullet * pose), make_shape(*shape, owner));
+  compound->setMargin(kMargin);
+  shapes_.push_back(std::move(compound));
+  return shapes_.back().get();
+}
+
+void BulletWorld::configure_object(btCollisionObject* o, const Material& m, FrameRef ref) {
+  o->setFriction(m.sliding_friction);
+  o->setRollingFriction(m.rolling_friction);
+  o->setSpinningFriction(m.torsional_friction);
+  o->setRestitution(m.restitution);
+  o->setActivationState(DISABLE_DEACTIVATION);
+  o->setUserIndex((ref.kind == FrameRef::Kind::Body ? (1 << 20) : 0) + ref.owner);
+  o->setUserIndex2(ref.link);
+}
+
+void BulletWorld::build_articulation(int index) {
+  const Articulation& desc = scene_.articulations[index];
+  ArticulationData a;
+  const std::size_t n = desc.links.size();
+  a.owner.assign(n, -1);
+  a.in_owner.assign(n, Pose{});
+  // Fixed links merge into the nearest moving ancestor (or the base).
+  std::vector<int> bullet_of_owner_desc;  // Bullet link -> description link of the owner
+  for (std::size_t i = 1; i < n; ++i) {
+    const Link& l = desc.links[i];
+    if (l.joint.type == JointType::Fixed) {
+      a.owner[i] = a.owner[l.parent];
+      a.in_owner[i] = a.in_owner[l.parent] * l.joint.origin;
+    } else {
+      a.owner[i] = static_cast<int>(a.moving.size());
+      a.moving.push_back(static_cast<int>(i));
+    }
+  }
+  const int num_links = static_cast<int>(a.moving.size());
+  std::vector<Gathered> gathered(num_links + 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    Gathered& g = gathered[a.owner[i] + 1];
+    g.mass.add(desc.links[i].inertial, a.in_owner[i]);
+    g.add_shapes(desc.links[i].collision, a.in_owner[i]);
+  }
+
+  a.principal.resize(num_links + 1);
+  std::vector<Vec3> moments(num_links + 1, Vec3::Zero());
+  for (int b = 0; b <= num_links; ++b) {
+    const bool base = b == 0;
+    if (base && desc.fixed_base) continue;  // a fixed base keeps its own frame and no mass
+    const std::string name = desc.name + " link '" + desc.links[base ? 0 : a.moving[b - 1]].name + "'";
+    if (gathered[b].mass.mass <= 0)
+      throw std::invalid_argument("bullet: " + name + ": a moving link needs a positive mass");
+    std::tie(a.principal[b], moments[b]) = gathered[b].mass.principal();
+  }
+
+  const double base_mass = desc.fixed_base ? 0.0 : gathered[0].mass.mass;
+  a.body = std::make_unique<btMultiBody>(num_links, base_mass, bt(moments[0]), desc.fixed_base, false);
+  a.body->setBaseWorldTransform(bt(desc.base_pose * a.principal[0]));
+  for (int b = 1; b <= num_links; ++b) {
+    const int li = a.moving[b - 1];
+    const Link& l = desc.links[li];
+    const int parent_bullet = a.owner[l.parent];
+    const Pose& parent_principal = a.principal[parent_bullet + 1];
+    const Pose& principal = a.principal[b];
+    const Pose joint_in_parent = a.in_owner[l.parent] * l.joint.origin;  // in the parent owner's frame
+    const Quat this_in_parent = parent_principal.orientation.conjugate() * joint_in_parent.orientation *
+                                principal.orientation;
+    const btQuaternion rot_parent_to_this = bt(this_in_parent.conjugate());
+    const btVector3 axis = bt(principal.orientation.conjugate() * l.joint.axis.normalized());
+    const btVector3 parent_com_to_pivot = bt(parent_principal.inverse().apply(joint_in_parent.position));
+    const btVector3 pivot_to_com = bt(principal.orientation.conjugate() * principal.position);
+    const double mass = gathered[b].mass.mass;
+    if (l.joint.type == JointType::Revolute)
+      a.body->setupRevolute(b - 1, mass, bt(moments[b]), parent_bullet, rot_parent_to_this, axis,
+                            parent_com_to_pivot, pivot_to_com, true);
+    else
+      a.body->setupPrismatic(b - 1, mass, bt(moments[b]), parent_bullet, rot_parent_to_this, axis,
+                             parent_com_to_pivot, pivot_to_com, true);
+  }
+  a.body->finalizeMultiDof();
+  a.body->setHasSelfCollision(desc.self_collision);
+  a.body->setCanSleep(false);
+  a.body->setLinearDamping(0);
+  a.body->setAngularDamping(0);
+  a.body->setMaxCoordinateVelocity(1e3);
+  a.body->setUseGyroTerm(true);
+  world_->addMultiBody(a.body.get());
+
+  for (int b = 0; b <= num_links; ++b) {
+    const int desc_link = b == 0 ? 0 : a.moving[b - 1];
+    const std::string name = desc.name + " link '" + desc.links[desc_link].name + "'";
+    btCollisionShape* shape = make_owner_shape(gathered[b], a.principal[b], name);
+    if (!shape) continue;
+    auto collider = std::make_unique<btMultiBodyLinkCollider>(a.body.get(), b - 1);
+    collider->setCollisionShape(shape);
+    configure_object(collider.get(), gathered[b].material, FrameRef::of_link(index, desc_link));
+    const bool is_static = b == 0 && desc.fixed_base;
+    const int group = is_static ? btBroadphaseProxy::StaticFilter : btBroadphaseProxy::DefaultFilter;
+    const int mask = is_static ? btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter
+                               : btBroadphaseProxy::AllFilter;
+    if (is_static) collider->setCollisionFlags(collider->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+    world_->addCollisionObject(collider.get(), group, mask);
+    if (b == 0)
+      a.body->setBaseCollider(collider.get());
+    else
+      a.body->getLink(b - 1).m_collider = collider.get();
+    a.colliders.push_back(std::move(collider));
+  }
+
+  if (a.colliders.empty())
+    throw std::invalid_argument("bullet: articulation '" + desc.name +
+                                "': needs at least one collision shape (Bullet solves joint rows per collision island)");
+  std::vector<JointDamperConstraint::Joint> damped;
+  for (int b = 1; b <= num_links; ++b) {
+    const Joint& j = desc.links[a.moving[b - 1]].joint;
+    if (j.limits) {
+      auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(a.body.get(), b - 1, (*j.limits)[0], (*j.limits)[1]);
+      world_->addMultiBodyConstraint(limit.get());
+      a.constraints.push_back(std::move(limit));
+    }
+    if (j.damping > 0) damped.push_back({b - 1, j.damping, j.armature});
+    a.body->setJointPos(b - 1, j.initial_position);
+  }
+  if (!damped.empty()) {
+    auto damper = std::make_unique<JointDamperConstraint>(a.body.get(), std::move(damped));
+    world_->addMultiBodyConstraint(damper.get());
+    a.constraints.push_back(std::move(damper));
+  }
+  articulations_.push_back(std::move(a));
+  update_kinematics(index);
+}
+
+void BulletWorld::build_body(int index) {
+  const Body& desc = scene_.bodies[index];
+  Gathered g;
+  g.add_shapes(desc.collision, Pose{});
+  BodyData data;
+  Vec3 moments = Vec3::Zero();
+  double mass = 0;
+  if (!desc.is_static) {
+    g.mass.add(desc.inertial, Pose{});
+    std::tie(data.principal, moments) = g.mass.principal();
+    mass = g.mass.mass;
+  }
+  btCollisionShape* shape = make_owner_shape(g, data.principal, "body '" + desc.name + "'");
+  if (!shape) {
+    if (!desc.is_static) throw std::invalid_argument("bullet: body '" + desc.name + "': a moving body needs a collision shape");
+    shapes_.push_back(std::make_unique<btCompoundShape>());  // a static marker: nothing to touch
+    shape = shapes_.back().get();
+  }
+  btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, shape, bt(moments));
+  info.m_startWorldTransform = bt(desc.pose * data.principal);
+  data.body = std::make_unique<btRigidBody>(info);
+  configure_object(data.body.get(), g.material, FrameRef::of_body(index));
+  if (!desc.is_static) {
+    // Viscous damping c becomes Bullet's per-second velocity fraction: v *= (1 - d)^dt = exp(-c/m dt).
+    const double lin = 1 - std::exp(-desc.linear_damping / mass);
+    const double ang = 1 - std::exp(-desc.angular_damping / moments.mean());
+    data.body->setDamping(lin, ang);
+    data.body->setSleepingThresholds(0, 0);
+  }
+  world_->addRigidBody(data.body.get());
+  if (desc.collision.empty()) data.body->setCollisionFlags(data.body->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
+  bodies_.push_back(std::move(data));
+}
+
+int BulletWorld::bullet_link(int articulation, int link, const char* what) const {
+  if (articulation < 0 || articulation >= static_cast<int>(articulations_.size()))
+    throw std::out_of_range(std::string("bullet: ") + what + ": no articulation " + std::to_string(articulation));
+  const auto& a = articulations_[articulation];
+  if (link < 0 || link >= static_cast<int>(a.owner.size()))
+    throw std::out_of_range(std::string("bullet: ") + what + ": no link " + std::to_string(link));
+  return a.owner[link];
+}
+
+void BulletWorld::update_kinematics(int articulation) {
+  btMultiBody* body = articulations_[articulation].body.get();
+  scratch_q_.resize(body->getNumLinks() + 1);
+  scratch_v_.resize(body->getNumLinks() + 1);
+  body->forwardKinematics(scratch_q_, scratch_v_);
+  body->updateCollisionObjectWorldTransforms(scratch_q_, scratch_v_);
+}
+
+void BulletWorld::drop_contact_caches() {
+  btOverlappingPairCache* cache = world_->getPairCache();
+  btBroadphasePairArray& pairs = cache->getOverlappingPairArray();
+  while (pairs.size() > 0) {
+    btBroadphasePair& last = pairs[pairs.size() - 1];
+    cache->removeOverlappingPair(last.m_pProxy0, last.m_pProxy1, dispatcher_.get());
+  }
+}
+
+void BulletWorld::step(int n) {
+  drop_contact_caches();
+  for (int k = 0; k < n; ++k) {
+    for (std::size_t s = 0; s < scene_.servos.size(); ++s) {
+      const PositionServo& servo = scene_.servos[s];
+      btMultiBody* body = articulations_[servo.articulation].body.get();
+      const int link = articulations_[servo.articulation].owner[servo.link];
+      double force = servo.kp * (controls_[s] - body->getJointPos(link)) - servo.kv * body->getJointVel(link);
+      if (servo.force_range) force = std::clamp(force, (*servo.force_range)[0], (*servo.force_range)[1]);
+      body->addJointTorque(link, force);
+    }
+    world_->stepSimulation(scene_.timestep, 0, scene_.timestep);
+    time_ += scene_.timestep;
+  }
+}
+
+void BulletWorld::set_servo_control(int servo, double control) {
+  const PositionServo& s = scene_.servos.at(servo);
+  controls_[servo] = std::clamp(control, s.control_range[0], s.control_range[1]);
+}
+
+void BulletWorld::set_weld_target(int weld, const Pose& target) {
+  weld_targets_.at(weld) = target;
+  welds_[weld]->set_target(bt(target.position), bt(target.orientation.normalized()));
+}
+
+Pose BulletWorld::frame_pose(const FrameRef& f) const {
+  if (f.kind == FrameRef::Kind::Body) {
+    const BodyData& b = bodies_.at(f.owner);
+    return eig(b.body->getCenterOfMassTransform()) * b.principal.inverse();
+  }
+  const int owner = bullet_link(f.owner, f.link, "frame_pose");
+  const ArticulationData& a = articulations_[f.owner];
+  const btTransform t = owner < 0 ? a.body->getBaseWorldTransform() : a.body->getLink(owner).m_cachedWorldTransform;
+  return eig(t) * a.principal[owner + 1].inverse() * a.in_owner[f.link];
+}
+
+Twist BulletWorld::frame_velocity(const FrameRef& f, const Vec3& offset) const {
+  const Pose pose = frame_pose(f);
+  const Vec3 point = pose.apply(offset);
+  Vec3 omega, v_com, com;
+  if (f.kind == FrameRef::Kind::Body) {
+    const btRigidBody& b = *bodies_.at(f.owner).body;
+    omega = eig(b.getAngularVelocity());
+    v_com = eig(b.getLinearVelocity());
+    com = eig(b.getCenterOfMassPosition());
+  } else {
+    const ArticulationData& a = articulations_[f.owner];
+    const int owner = a.owner[f.link];
+    a.body->compTreeLinkVelocities(scratch_omega_.data(), scratch_vel_.data());
+    const btTransform t = owner < 0 ? a.body->getBaseWorldTransform() : a.body->getLink(owner).m_cachedWorldTransform;
+    // compTreeLinkVelocities reports each link's velocities in the link's own frame.
+    omega = eig(t.getBasis() * scratch_omega_[owner + 1]);
+    v_com = eig(t.getBasis() * scratch_vel_[owner + 1]);
+    com = eig(t.getOrigin());
+  }
+  return {v_com + omega.cross(point - com), omega};
+}
+
+double BulletWorld::joint_position(int articulation, int link) const {
+  const int owner = bullet_link(articulation, link, "joint_position");
+  if (owner < 0 || articulations_[articulation].moving[owner] != link)
+    throw std::invalid_argument("bullet: joint_position: link " + std::to_string(link) + " has no moving joint");
+  return articulations_[articulation].body->getJointPos(owner);
+}
+
+double BulletWorld::joint_velocity(int articulation, int link) const {
+  const int owner = bullet_link(articulation, link, "joint_velocity");
+  if (owner < 0 || articulations_[articulation].moving[owner] != link)
+    throw std::invalid_argument("bullet: joint_velocity: link " + std::to_string(link) + " has no moving joint");
+  return articulations_[articulation].body->getJointVel(owner);
+}
+
+std::vector<Contact> BulletWorld::contacts() const {
+  std::vector<Contact> out;
+  for (int m = 0; m < dispatcher_->getNumManifolds(); ++m) {
+    const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
+    for (int p = 0; p < manifold->getNumContacts(); ++p) {
+      const btManifoldPoint& pt = manifold->getContactPoint(p);
+      if (pt.getDistance() > kMargin) continue;
+      out.push_back({ExclusionFilter::decode(manifold->getBody0()), ExclusionFilter::decode(manifold->getBody1()), eig(pt.getPositionWorldOnB()),
+                     eig(pt.m_normalWorldOnB), pt.getDistance(), pt.getAppliedImpulse()});
+    }
+  }
+  return out;
+}
+
+void BulletWorld::set_joint_state(int articulation, int link, double position, double velocity) {
+  const int owner = bullet_link(articulation, link, "set_joint_state");
+  ArticulationData& a = articulations_[articulation];
+  if (owner < 0 || a.moving[owner] != link)
+    throw std::invalid_argument("bullet: set_joint_state: link " + std::to_string(link) + " has no moving joint");
+  a.body->setJointPos(owner, position);
+  a.body->setJointVel(owner, velocity);
+  update_kinematics(articulation);
+}
+
+void BulletWorld::set_body_state(int body, const Pose& pose, const Twist& velocity) {
+  BodyData& b = bodies_.at(body);
+  const btTransform t = bt(pose * b.principal);
+  b.body->setCenterOfMassTransform(t);
+  b.body->setInterpolationWorldTransform(t);
+  b.body->setLinearVelocity(bt(velocity.linear));
+  b.body->setAngularVelocity(bt(velocity.angular));
+  b.body->setInterpolationLinearVelocity(bt(velocity.linear));
+  b.body->setInterpolationAngularVelocity(bt(velocity.angular));
+  b.body->clearForces();
+  b.body->updateInertiaTensor();
+}
+
+std::size_t BulletWorld::state_size() const {
+  std::size_t n = 0;
+  for (const auto& a : articulations_) n += 13 + 2 * a.body->getNumLinks();
+  n += 13 * bodies_.size() + controls_.size() + 7 * weld_targets_.size();
+  return n;
+}
+
+State BulletWorld::save() const {
+  State s;
+  s.time = time_;
+  s.values.reserve(state_size());
+  auto put3 = [&](const btVector3& v) { s.values.insert(s.values.end(), {v.x(), v.y(), v.z()}); };
+  auto put_pose = [&](const btTransform& t) {
+    put3(t.getOrigin());
+    const btQuaternion q = t.getRotation();
+    s.values.insert(s.values.end(), {q.x(), q.y(), q.z(), q.w()});
+  };
+  for (const auto& a : articulations_) {
+    put_pose(a.body->getBaseWorldTransform());
+    put3(a.body->getBaseOmega());
+    put3(a.body->getBaseVel());
+    for (int j = 0; j < a.body->getNumLinks(); ++j) {
+      s.values.push_back(a.body->getJointPos(j));
+      s.values.push_back(a.body->getJointVel(j));
+    }
+  }
+  for (const auto& b : bodies_) {
+    put_pose(b.body->getCenterOfMassTransform());
+    put3(b.body->getLinearVelocity());
+    put3(b.body->getAngularVelocity());
+  }
+  s.values.insert(s.values.end(), controls_.begin(), controls_.end());
+  for (const Pose& p : weld_targets_) put_pose(bt(p));
+  return s;
+}
+
+void BulletWorld::restore(const State& s) {
+  if (s.values.size() != state_size())
+    throw std::invalid_argument("bullet: restore: the state has " + std::to_string(s.values.size()) +
+                                " values, this scene needs " + std::to_string(state_size()));
+  std::size_t i = 0;
+  auto get3 = [&] {
+    const btVector3 v(s.values[i], s.values[i + 1], s.values[i + 2]);
+    i += 3;
+    return v;
+  };
+  auto get_pose = [&] {
+    const btVector3 p = get3();
+    const btQuaternion q(s.values[i], s.values[i + 1], s.values[i + 2], s.values[i + 3]);
+    i += 4;
+    return btTransform(q, p);
+  };
+  for (std::size_t k = 0; k < articulations_.size(); ++k) {
+    btMultiBody* body = articulations_[k].body.get();
+    body->setBaseWorldTransform(get_pose());
+    body->setBaseOmega(get3());
+    body->setBaseVel(get3());
+    for (int j = 0; j < body->getNumLinks(); ++j) {
+      body->setJointPos(j, s.values[i++]);
+      body->setJointVel(j, s.values[i++]);
+    }
+    body->clearForcesAndTorques();
+    update_kinematics(static_cast<int>(k));
+  }
+  for (auto& b : bodies_) {
+    const btTransform t = get_pose();
+    b.body->setCenterOfMassTransform(t);
+    b.body->setInterpolationWorldTransform(t);
+    b.body->setLinearVelocity(get3());
+    b.body->setAngularVelocity(get3());
+    b.body->setInterpolationLinearVelocity(b.body->getLinearVelocity());
+    b.body->setInterpolationAngularVelocity(b.body->getAngularVelocity());
+    b.body->clearForces();
+    b.body->updateInertiaTensor();
+  }
+  for (double& c : controls_) c = s.values[i++];
+  for (std::size_t w = 0; w < weld_targets_.size(); ++w) {
+    const btTransform t = get_pose();
+    weld_targets_[w] = eig(t);
+    welds_[w]->set_target(t.getOrigin(), t.getRotation());
+  }
+  time_ = s.time;
+  drop_contact_caches();
+}
+
+}  // namespace
+
+std::unique_ptr<World> make_bullet_world(const Scene& scene) { return std::make_unique<BulletWorld>(scene); }
+
+}  // namespace goalbench::physics

@@ -1,0 +1,185 @@
+// The scene description: plain data that a physics backend compiles and steps.
+// Backend-neutral by design: every field has one meaning that Bullet and MuJoCo can both honour
+// (or refuse with a clear error). Nothing here changes while a world steps.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace goalbench::physics {
+
+using Vec3 = Eigen::Vector3d;
+using Quat = Eigen::Quaterniond;  // (w, x, y, z) in the constructor, unit length
+using Mat3 = Eigen::Matrix3d;
+
+struct Pose {
+  Vec3 position = Vec3::Zero();
+  Quat orientation = Quat::Identity();
+
+  Pose operator*(const Pose& child) const {
+    return {position + orientation * child.position, orientation * child.orientation};
+  }
+  Vec3 apply(const Vec3& p) const { return position + orientation * p; }
+  Pose inverse() const {
+    const Quat inv = orientation.conjugate();
+    return {-(inv * position), inv};
+  }
+};
+
+// Surface properties of a collision shape. Friction follows MuJoCo's triple: sliding, torsional
+// (spinning) and rolling. Two shapes in contact combine by taking the larger of each (MuJoCo's rule).
+struct Material {
+  double sliding_friction = 1.0;
+  double torsional_friction = 0.005;
+  double rolling_friction = 0.0001;
+  double restitution = 0.0;
+};
+
+// A triangle mesh, shared between shapes. Collision uses its convex hull (as MuJoCo does).
+struct Mesh {
+  std::string source;  // the file it was read from, for messages
+  std::vector<Vec3> vertices;
+  std::vector<std::array<int, 3>> triangles;
+};
+
+enum class ShapeType { Box, Sphere, Capsule, Cylinder, Ellipsoid, Plane, Mesh };
+
+const char* to_string(ShapeType type);
+
+// One geometric primitive in the frame of the link or body that owns it.
+// size: Box = half extents; Sphere = (radius); Capsule / Cylinder = (radius, half length along z);
+// Ellipsoid = semi-axes; Plane = (half x, half y) of the drawn extent (collision is infinite, normal +z);
+// Mesh = per-axis scale of the mesh vertices.
+struct Shape {
+  ShapeType type = ShapeType::Box;
+  Vec3 size = Vec3(0.05, 0.05, 0.05);
+  Pose local;
+  std::shared_ptr<const Mesh> mesh;
+  Material material;
+  std::array<float, 4> rgba = {0.7f, 0.7f, 0.7f, 1.0f};
+  bool collides = true;  // false: drawn only (a goal marker, a ghost)
+  std::string name;
+};
+
+// Mass properties in the owner's frame: centre of mass, and the inertia tensor about it.
+struct Inertial {
+  double mass = 0.0;
+  Vec3 com = Vec3::Zero();
+  Mat3 inertia = Mat3::Zero();
+};
+
+enum class JointType { Fixed, Revolute, Prismatic };
+
+const char* to_string(JointType type);
+
+// The joint that attaches a link to its parent. `origin` is the pose of the joint frame (and of the
+// link frame at q = 0) in the parent link's frame; `axis` is in the joint frame.
+struct Joint {
+  std::string name;
+  JointType type = JointType::Fixed;
+  Pose origin;
+  Vec3 axis = Vec3::UnitZ();
+  std::optional<std::array<double, 2>> limits;  // lower, upper (rad or m)
+  double damping = 0.0;   // viscous, N·m·s/rad or N·s/m
+  double armature = 0.0;  // rotor inertia added in joint space
+  double initial_position = 0.0;
+};
+
+struct Link {
+  std::string name;
+  int parent = -1;  // index into Articulation::links; -1 for the root
+  Joint joint;      // ignored for the root
+  Inertial inertial;
+  std::vector<Shape> collision;
+  std::vector<Shape> visual;
+};
+
+// A tree of links with the root first and every parent before its children.
+struct Articulation {
+  std::string name;
+  Pose base_pose;
+  bool fixed_base = true;
+  std::vector<Link> links;
+  bool self_collision = false;
+
+  int link_index(const std::string& link_name) const;  // -1 if absent
+  int joint_index(const std::string& joint_name) const;  // link index of the joint's child, -1 if absent
+};
+
+// A free rigid body (an object), or a static one (a table, the floor) when `is_static`.
+struct Body {
+  std::string name;
+  Pose pose;
+  Inertial inertial;  // ignored for static bodies
+  std::vector<Shape> collision;
+  std::vector<Shape> visual;
+  bool is_static = false;
+  double linear_damping = 0.0;   // viscous, on the free joint, N·s/m
+  double angular_damping = 0.0;  // viscous, N·m·s/rad
+};
+
+// Names a link of an articulation or a body: the things poses can be read from.
+struct FrameRef {
+  enum class Kind { Link, Body } kind = Kind::Link;
+  int owner = 0;  // articulation index for Link; body index for Body
+  int link = 0;   // link index within the articulation (Link only)
+
+  static FrameRef of_link(int articulation, int link) { return {Kind::Link, articulation, link}; }
+  static FrameRef of_body(int body) { return {Kind::Body, body, 0}; }
+  bool operator==(const FrameRef&) const = default;
+};
+
+// A position servo on one 1-DoF joint: force = kp * (control - q) - kv * qdot, the control clipped
+// to control_range and the force to force_range (MuJoCo's <position> actuator).
+struct PositionServo {
+  std::string name;
+  int articulation = 0;
+  int link = 0;  // the child link of the driven joint
+  double kp = 0.0;
+  double kv = 0.0;
+  std::array<double, 2> control_range = {-1e300, 1e300};
+  std::optional<std::array<double, 2>> force_range;
+};
+
+// A soft 6-D weld of a link to a target pose that the caller moves (MuJoCo's mocap weld).
+// The error e obeys e'' = -(2 / time_constant) e' - (1 / time_constant^2) e (critically damped for
+// damping_ratio 1), the meaning of MuJoCo's solref = (time_constant, damping_ratio).
+struct TargetWeld {
+  std::string name;
+  int articulation = 0;
+  int link = 0;
+  Pose link_offset;  // the welded frame in the link's frame
+  double time_constant = 0.02;
+  double damping_ratio = 1.0;
+  Pose initial_target;
+};
+
+struct ContactExclusion {
+  FrameRef a, b;
+};
+
+struct Scene {
+  double timestep = 0.002;
+  Vec3 gravity = Vec3(0, 0, -9.81);
+  int solver_iterations = 50;
+  std::vector<Articulation> articulations;
+  std::vector<Body> bodies;
+  std::vector<PositionServo> servos;
+  std::vector<TargetWeld> welds;
+  std::vector<ContactExclusion> contact_exclusions;
+
+  int body_index(const std::string& name) const;         // -1 if absent
+  int articulation_index(const std::string& name) const;  // -1 if absent
+
+  // Throws std::invalid_argument naming the element and the problem (a negative mass, a link whose
+  // parent comes after it, a servo on a fixed joint, ...).
+  void validate() const;
+};
+
+}  // namespace goalbench::physics

@@ -1,0 +1,128 @@
+#include "goalbench/physics/scene.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace goalbench::physics {
+
+const char* to_string(ShapeType type) {
+  switch (type) {
+    case ShapeType::Box: return "box";
+    case ShapeType::Sphere: return "sphere";
+    case ShapeType::Capsule: return "capsule";
+    case ShapeType::Cylinder: return "cylinder";
+    case ShapeType::Ellipsoid: return "ellipsoid";
+    case ShapeType::Plane: return "plane";
+    case ShapeType::Mesh: return "mesh";
+  }
+  return "?";
+}
+
+const char* to_string(JointType type) {
+  switch (type) {
+    case JointType::Fixed: return "fixed";
+    case JointType::Revolute: return "revolute";
+    case JointType::Prismatic: return "prismatic";
+  }
+  return "?";
+}
+
+int Articulation::link_index(const std::string& link_name) const {
+  for (std::size_t i = 0; i < links.size(); ++i)
+    if (links[i].name == link_name) return static_cast<int>(i);
+  return -1;
+}
+
+int Articulation::joint_index(const std::string& joint_name) const {
+  for (std::size_t i = 1; i < links.size(); ++i)
+    if (links[i].joint.name == joint_name) return static_cast<int>(i);
+  return -1;
+}
+
+int Scene::body_index(const std::string& name) const {
+  for (std::size_t i = 0; i < bodies.size(); ++i)
+    if (bodies[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+int Scene::articulation_index(const std::string& name) const {
+  for (std::size_t i = 0; i < articulations.size(); ++i)
+    if (articulations[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+namespace {
+
+[[noreturn]] void fail(const std::string& where, const std::string& what) {
+  throw std::invalid_argument("scene: " + where + ": " + what);
+}
+
+void validate_shapes(const std::vector<Shape>& shapes, const std::string& owner, bool allow_plane) {
+  for (const Shape& s : shapes) {
+    const std::string where = owner + " shape '" + s.name + "' (" + to_string(s.type) + ")";
+    if (!s.size.allFinite() || (s.size.array() <= 0.0).any()) fail(where, "sizes must be positive");
+    if (s.type == ShapeType::Mesh && (!s.mesh || s.mesh->vertices.empty()))
+      fail(where, "mesh has no vertices");
+    if (s.type == ShapeType::Plane && !allow_plane)
+      fail(where, "a plane can only belong to a static body");
+  }
+}
+
+void validate_inertial(const Inertial& in, const std::string& owner, bool moving) {
+  if (!std::isfinite(in.mass) || in.mass < 0) fail(owner, "mass must be finite and >= 0");
+  if (moving && in.mass <= 0) fail(owner, "a moving link or body needs a positive mass");
+  if (!in.inertia.allFinite() || !in.com.allFinite()) fail(owner, "inertial must be finite");
+}
+
+}  // namespace
+
+void Scene::validate() const {
+  if (!(timestep > 0) || !std::isfinite(timestep)) fail("timestep", "must be positive");
+  for (const Articulation& a : articulations) {
+    const std::string art = "articulation '" + a.name + "'";
+    if (a.links.empty()) fail(art, "has no links");
+    for (std::size_t i = 0; i < a.links.size(); ++i) {
+      const Link& l = a.links[i];
+      const std::string where = art + " link '" + l.name + "'";
+      if (i == 0 && l.parent != -1) fail(where, "the root link must come first");
+      if (i > 0 && (l.parent < 0 || l.parent >= static_cast<int>(i)))
+        fail(where, "parent must come before the link");
+      // Massless links are allowed: fixed ones merge into their parent; the backend checks the rest.
+      validate_inertial(l.inertial, where, false);
+      if (i > 0 && l.joint.type != JointType::Fixed && l.joint.axis.norm() < 1e-9)
+        fail(where, "joint '" + l.joint.name + "' has a zero axis");
+      if (l.joint.limits && (*l.joint.limits)[0] > (*l.joint.limits)[1])
+        fail(where, "joint '" + l.joint.name + "' has lower limit > upper limit");
+      if (l.joint.damping < 0 || l.joint.armature < 0)
+        fail(where, "joint '" + l.joint.name + "' damping and armature must be >= 0");
+      validate_shapes(l.collision, where, false);
+    }
+  }
+  for (const Body& b : bodies) {
+    const std::string where = "body '" + b.name + "'";
+    validate_inertial(b.inertial, where, !b.is_static);
+    validate_shapes(b.collision, where, b.is_static);
+  }
+  auto check_joint = [&](int art, int link, const std::string& where) {
+    if (art < 0 || art >= static_cast<int>(articulations.size())) fail(where, "no such articulation");
+    const auto& links = articulations[art].links;
+    if (link <= 0 || link >= static_cast<int>(links.size())) fail(where, "no such joint");
+  };
+  for (const PositionServo& s : servos) {
+    const std::string where = "servo '" + s.name + "'";
+    check_joint(s.articulation, s.link, where);
+    if (articulations[s.articulation].links[s.link].joint.type == JointType::Fixed)
+      fail(where, "drives a fixed joint");
+    if (s.kp < 0 || s.kv < 0) fail(where, "gains must be >= 0");
+  }
+  for (const TargetWeld& w : welds) {
+    const std::string where = "weld '" + w.name + "'";
+    if (w.articulation < 0 || w.articulation >= static_cast<int>(articulations.size()))
+      fail(where, "no such articulation");
+    if (w.link < 0 || w.link >= static_cast<int>(articulations[w.articulation].links.size()))
+      fail(where, "no such link");
+    if (!(w.time_constant > 0) || !(w.damping_ratio > 0)) fail(where, "time constant and damping ratio must be positive");
+  }
+}
+
+}  // namespace goalbench::physics

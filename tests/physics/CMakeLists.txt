@@ -1,0 +1,1 @@
+goalbench_test(physics_tests SOURCES physics_tests.cpp LIBS goalbench_physics)

@@ -1,0 +1,326 @@
+// The physics layer: the scene description compiled by a backend behaves as the description says.
+#include "goalbench/physics/world.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace goalbench::physics {
+namespace {
+
+Shape box(const Vec3& half) {
+  Shape s;
+  s.type = ShapeType::Box;
+  s.size = half;
+  return s;
+}
+
+Inertial solid_box(double mass, const Vec3& half) {
+  Inertial in;
+  in.mass = mass;
+  const Vec3 d = 2 * half;
+  in.inertia = Vec3(mass / 12 * (d.y() * d.y() + d.z() * d.z()), mass / 12 * (d.x() * d.x() + d.z() * d.z()),
+                    mass / 12 * (d.x() * d.x() + d.y() * d.y()))
+                   .asDiagonal();
+  return in;
+}
+
+Link root_link() {
+  Link root;
+  root.name = "root";
+  return root;
+}
+
+Body floor_body() {
+  Body floor;
+  floor.name = "floor";
+  floor.is_static = true;
+  Shape plane;
+  plane.type = ShapeType::Plane;
+  plane.size = Vec3(1, 1, 1);
+  floor.collision.push_back(plane);
+  return floor;
+}
+
+Body falling_box(const Vec3& position) {
+  Body b;
+  b.name = "box";
+  b.pose.position = position;
+  b.inertial = solid_box(1.0, Vec3::Constant(0.025));
+  b.collision.push_back(box(Vec3::Constant(0.025)));
+  return b;
+}
+
+// A two-link arm on a fixed base: a revolute shoulder about y, then a prismatic slide along x.
+Articulation arm() {
+  Articulation a;
+  a.name = "arm";
+  Link base;
+  base.name = "base";
+  a.links.push_back(base);
+  Link upper;
+  upper.name = "upper";
+  upper.parent = 0;
+  upper.joint.name = "shoulder";
+  upper.joint.type = JointType::Revolute;
+  upper.joint.axis = Vec3::UnitY();
+  upper.joint.origin.position = Vec3(0, 0, 1.0);
+  upper.inertial = solid_box(2.0, Vec3(0.25, 0.02, 0.02));
+  upper.inertial.com = Vec3(0.25, 0, 0);
+  upper.collision.push_back(box(Vec3(0.25, 0.02, 0.02)));
+  upper.collision.back().local.position = Vec3(0.25, 0, 0);
+  a.links.push_back(upper);
+  Link slider;
+  slider.name = "slider";
+  slider.parent = 1;
+  slider.joint.name = "slide";
+  slider.joint.type = JointType::Prismatic;
+  slider.joint.axis = Vec3::UnitX();
+  slider.joint.origin.position = Vec3(0.5, 0, 0);
+  slider.joint.limits = std::array<double, 2>{-0.1, 0.1};
+  slider.inertial = solid_box(0.5, Vec3::Constant(0.03));
+  slider.collision.push_back(box(Vec3::Constant(0.03)));
+  a.links.push_back(slider);
+  return a;
+}
+
+Scene drop_scene() {
+  Scene s;
+  s.bodies.push_back(floor_body());
+  s.bodies.push_back(falling_box(Vec3(0, 0, 0.3)));
+  s.articulations.push_back(arm());
+  s.articulations[0].base_pose.position = Vec3(0.5, 0.5, 0);
+  return s;
+}
+
+TEST(Physics, BoxComesToRestOnTheFloorAndTouchesIt) {
+  auto world = make_world(drop_scene());
+  for (int i = 0; i < 10; ++i) world->step(50);  // 1 s
+  const Pose pose = world->frame_pose(FrameRef::of_body(1));
+  EXPECT_NEAR(pose.position.z(), 0.025, 1e-3);
+  EXPECT_LT(world->frame_velocity(FrameRef::of_body(1)).linear.norm(), 1e-3);
+  int touching = 0;
+  for (const Contact& c : world->contacts())
+    if ((c.a == FrameRef::of_body(1) && c.b == FrameRef::of_body(0)) ||
+        (c.b == FrameRef::of_body(1) && c.a == FrameRef::of_body(0)))
+      ++touching;
+  EXPECT_GE(touching, 3);  // a box rests on several points
+}
+
+TEST(Physics, FallsFreelyUnderGravity) {
+  Scene s;
+  s.bodies.push_back(falling_box(Vec3(0, 0, 10)));
+  auto world = make_world(s);
+  world->step(250);  // 0.5 s
+  const double z = world->frame_pose(FrameRef::of_body(0)).position.z();
+  EXPECT_NEAR(z, 10 - 0.5 * 9.81 * 0.25, 0.01);
+  EXPECT_NEAR(world->time(), 0.5, 1e-12);
+}
+
+TEST(Physics, PendulumSwingsWithTheSmallAnglePeriod) {
+  // A point-like bob on a massless-looking rod: T = 2 pi sqrt(I / (m g l)).
+  Scene s;
+  Articulation a;
+  a.name = "pendulum";
+  a.links.push_back(root_link());
+  Link bob;
+  bob.name = "bob";
+  bob.parent = 0;
+  bob.joint.type = JointType::Revolute;
+  bob.joint.name = "hinge";
+  bob.joint.axis = Vec3::UnitY();
+  bob.inertial.mass = 1.0;
+  bob.inertial.com = Vec3(0, 0, -0.5);
+  bob.inertial.inertia = Mat3::Identity() * 1e-4;
+  Shape ball;
+  ball.type = ShapeType::Sphere;
+  ball.size = Vec3::Constant(0.01);
+  ball.local.position = bob.inertial.com;
+  bob.collision.push_back(ball);
+  a.links.push_back(bob);
+  a.base_pose.position = Vec3(0, 0, 2);
+  s.articulations.push_back(a);
+  s.timestep = 0.001;
+  auto world = make_world(s);
+  world->set_joint_state(0, 1, 0.05, 0);
+  const double expected = 2 * M_PI * std::sqrt((0.25 + 1e-4) / (9.81 * 0.5));
+  // Time the first return through zero from the positive side to positive again: one period.
+  double previous = world->joint_position(0, 1), last_up = -1, period = -1;
+  for (int i = 0; i < 4000 && period < 0; ++i) {
+    world->step(1);
+    const double q = world->joint_position(0, 1);
+    if (previous < 0 && q >= 0) {
+      if (last_up >= 0) period = world->time() - last_up;
+      last_up = world->time();
+    }
+    previous = q;
+  }
+  EXPECT_NEAR(period, expected, 0.005);
+  // The bob hangs below the hinge along the link frame's -z.
+  const Pose link = world->frame_pose(FrameRef::of_link(0, 1));
+  EXPECT_NEAR((link.position - Vec3(0, 0, 2)).norm(), 0.0, 1e-9);
+}
+
+TEST(Physics, FramePosesFollowJointAngles) {
+  auto world = make_world(drop_scene());
+  world->set_joint_state(0, 1, M_PI / 2, 0);  // shoulder about +y: x goes to -z
+  world->set_joint_state(0, 2, 0.05, 0);
+  const Pose slider = world->frame_pose(FrameRef::of_link(0, 2));
+  EXPECT_NEAR((slider.position - Vec3(0.5, 0.5, 1.0) - Vec3(0, 0, -0.55)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(world->joint_position(0, 2), 0.05, 1e-12);
+}
+
+TEST(Physics, SaveStepRestoreStepIsBitExact) {
+  auto world = make_world(drop_scene());
+  world->set_joint_state(0, 1, 0.3, 0.5);
+  world->step(40);  // the box is in the air, the arm swinging
+  const State saved = world->save();
+  std::vector<State> first;
+  for (int i = 0; i < 20; ++i) {
+    world->step(20);
+    first.push_back(world->save());
+  }
+  world->restore(saved);
+  for (int i = 0; i < 20; ++i) {
+    world->step(20);
+    const State again = world->save();
+    ASSERT_EQ(again.values, first[i].values) << "diverged after " << i + 1 << " steps";
+    ASSERT_EQ(again.time, first[i].time);
+  }
+}
+
+TEST(Physics, TwoWorldsOfOneSceneStepIdentically) {
+  auto a = make_world(drop_scene());
+  auto b = make_world(drop_scene());
+  for (int i = 0; i < 30; ++i) {
+    a->step(20);
+    b->step(20);
+  }
+  EXPECT_EQ(a->save().values, b->save().values);
+}
+
+TEST(Physics, RestoreRefusesAStateOfAnotherScene) {
+  auto world = make_world(drop_scene());
+  State wrong = world->save();
+  wrong.values.pop_back();
+  EXPECT_THROW(world->restore(wrong), std::invalid_argument);
+}
+
+// A single link on a slide with no gravity, pulled by a weld: the error follows the critically
+// damped response e(t) = e0 (1 + t / tc) exp(-t / tc) of solref (tc, 1).
+TEST(Physics, WeldPullsLikeACriticallyDampedSpring) {
+  Scene s;
+  s.gravity = Vec3::Zero();
+  Articulation a;
+  a.name = "slider";
+  a.links.push_back(root_link());
+  Link cart;
+  cart.name = "cart";
+  cart.parent = 0;
+  cart.joint.type = JointType::Prismatic;
+  cart.joint.name = "x";
+  cart.joint.axis = Vec3::UnitX();
+  cart.inertial = solid_box(3.0, Vec3::Constant(0.05));
+  cart.collision.push_back(box(Vec3::Constant(0.05)));
+  a.links.push_back(cart);
+  s.articulations.push_back(a);
+  TargetWeld weld;
+  weld.link = 1;
+  weld.time_constant = 0.02;
+  s.welds.push_back(weld);
+  auto world = make_world(s);
+  world->set_weld_target(0, Pose{Vec3(0.1, 0, 0), Quat::Identity()});
+  const double tc = 0.02, t = 0.04;
+  world->step(static_cast<int>(std::round(t / s.timestep)));
+  const double expected_error = 0.1 * (1 + t / tc) * std::exp(-t / tc);
+  const double error = 0.1 - world->joint_position(0, 1);
+  // Discrete steps and the impedance's regularisation: within 15% of the continuous response.
+  EXPECT_NEAR(error, expected_error, 0.15 * expected_error);
+  world->step(500);
+  EXPECT_NEAR(world->joint_position(0, 1), 0.1, 1e-4);
+}
+
+TEST(Physics, JointDampingDecaysVelocityAtTheRateItSets) {
+  Scene s;
+  s.gravity = Vec3::Zero();
+  Articulation a;
+  a.name = "slider";
+  a.links.push_back(root_link());
+  Link cart;
+  cart.name = "cart";
+  cart.parent = 0;
+  cart.joint.type = JointType::Prismatic;
+  cart.joint.name = "x";
+  cart.joint.axis = Vec3::UnitX();
+  cart.joint.damping = 20.0;
+  cart.joint.armature = 1.0;
+  cart.inertial = solid_box(1.0, Vec3::Constant(0.05));
+  cart.collision.push_back(box(Vec3::Constant(0.05)));
+  a.links.push_back(cart);
+  s.articulations.push_back(a);
+  auto world = make_world(s);
+  world->set_joint_state(0, 1, 0, 1.0);
+  world->step(100);  // 0.2 s: exp(-c t / (m + a)) = exp(-2)
+  EXPECT_NEAR(world->joint_velocity(0, 1), std::exp(-2.0), 0.01);
+}
+
+TEST(Physics, StiffDampingOnALightLinkStaysStable) {
+  // 1000 N·s/m on 10 g would explode if applied explicitly (c dt / m = 200).
+  Scene s;
+  Articulation a = arm();
+  a.links[2].joint.damping = 1000;
+  a.links[2].inertial = solid_box(0.01, Vec3::Constant(0.01));
+  s.articulations.push_back(a);
+  auto world = make_world(s);
+  world->set_joint_state(0, 2, 0, 2.0);
+  world->step(100);
+  EXPECT_LT(std::abs(world->joint_velocity(0, 2)), 1e-3);
+  EXPECT_TRUE(std::isfinite(world->joint_position(0, 2)));
+}
+
+TEST(Physics, PositionServoHoldsItsTargetAgainstGravity) {
+  Scene s = drop_scene();
+  PositionServo servo;
+  servo.name = "shoulder";
+  servo.link = 1;
+  servo.kp = 2000;
+  servo.kv = 50;
+  s.servos.push_back(servo);
+  auto world = make_world(s);
+  world->set_servo_control(0, -0.5);
+  world->step(1000);
+  // Static error of a P servo is the gravity torque over kp: m g l cos(q) / kp.
+  const double q = world->joint_position(0, 1);
+  EXPECT_NEAR(q, -0.5, 0.02);
+}
+
+TEST(Physics, JointLimitsHold) {
+  auto world = make_world(drop_scene());
+  world->set_joint_state(0, 1, M_PI / 2, 0);  // slide axis along gravity
+  world->step(500);
+  EXPECT_LT(world->joint_position(0, 2), 0.1 + 5e-3);
+  EXPECT_GT(world->joint_position(0, 2), 0.09);
+}
+
+TEST(Physics, BadScenesAreRefusedWithTheElementNamed) {
+  Scene s = drop_scene();
+  s.bodies[1].inertial.mass = -1;
+  try {
+    make_world(s);
+    FAIL() << "accepted a negative mass";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("body 'box'"), std::string::npos) << e.what();
+  }
+  Scene t = drop_scene();
+  t.articulations[0].links[2].parent = 5;
+  EXPECT_THROW(make_world(t), std::invalid_argument);
+  try {
+    make_world(drop_scene(), "havok");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("havok"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace goalbench::physics
