@@ -25,7 +25,6 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
-#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <Eigen/Eigenvalues>
 
@@ -38,14 +37,12 @@ static_assert(sizeof(btScalar) == sizeof(double), "goalbench links Bullet's floa
 namespace goalbench::physics {
 namespace {
 
-using bullet::JointDamperConstraint;
+using bullet::JointDrivesConstraint;
 using bullet::SoftWeldConstraint;
 
 // Collision margin of every shape: small, as MuJoCo's geom margin of 1 mm, so that boxes keep
 // their corners and hulls do not grow.
 constexpr double kMargin = 0.001;
-// MuJoCo's default impedance at rest (solimp dmax); the weld's softness comes from it.
-constexpr double kWeldImpedance = 0.95;
 
 btVector3 bt(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 btQuaternion bt(const Quat& q) { return {q.x(), q.y(), q.z(), q.w()}; }
@@ -187,6 +184,7 @@ class BulletWorld final : public World {
   std::vector<ArticulationData> articulations_;
   std::vector<BodyData> bodies_;
   std::vector<SoftWeldConstraint*> welds_;
+  std::vector<bullet::StepStartRows*> step_start_rows_;
   std::vector<double> controls_;
   std::vector<Pose> weld_targets_;
   double time_ = 0;
@@ -263,9 +261,9 @@ BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
     const int owner = a.owner[w.link];
     const Pose link_in_bullet = a.principal[owner + 1].inverse() * a.in_owner[w.link] * w.link_offset;
     auto weld = std::make_unique<SoftWeldConstraint>(a.body.get(), owner, bt(link_in_bullet.position),
-                                                     bt(link_in_bullet.orientation), w.time_constant,
-                                                     w.damping_ratio, kWeldImpedance);
+                                                     bt(link_in_bullet.orientation), w.softness);
     welds_.push_back(weld.get());
+    step_start_rows_.push_back(weld.get());
     world_->addMultiBodyConstraint(weld.get());
     a.constraints.push_back(std::move(weld));
     weld_targets_.push_back(w.initial_target);
@@ -449,21 +447,17 @@ void BulletWorld::build_articulation(int index) {
   if (a.colliders.empty())
     throw std::invalid_argument("bullet: articulation '" + desc.name +
                                 "': needs at least one collision shape (Bullet solves joint rows per collision island)");
-  std::vector<JointDamperConstraint::Joint> damped;
+  std::vector<JointDrivesConstraint::Joint> driven;
   for (int b = 1; b <= num_links; ++b) {
     const Joint& j = desc.links[a.moving[b - 1]].joint;
-    if (j.limits) {
-      auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(a.body.get(), b - 1, (*j.limits)[0], (*j.limits)[1]);
-      world_->addMultiBodyConstraint(limit.get());
-      a.constraints.push_back(std::move(limit));
-    }
-    if (j.damping > 0) damped.push_back({b - 1, j.damping, j.armature});
+    if (j.damping > 0 || j.armature > 0 || j.limits) driven.push_back({b - 1, j.damping, j.armature, j.limits, j.limit_softness});
     a.body->setJointPos(b - 1, j.initial_position);
   }
-  if (!damped.empty()) {
-    auto damper = std::make_unique<JointDamperConstraint>(a.body.get(), std::move(damped));
-    world_->addMultiBodyConstraint(damper.get());
-    a.constraints.push_back(std::move(damper));
+  if (!driven.empty()) {
+    auto drives = std::make_unique<JointDrivesConstraint>(a.body.get(), std::move(driven));
+    world_->addMultiBodyConstraint(drives.get());
+    step_start_rows_.push_back(drives.get());
+    a.constraints.push_back(std::move(drives));
   }
   articulations_.push_back(std::move(a));
   update_kinematics(index);
@@ -540,6 +534,7 @@ void BulletWorld::step(int n) {
       if (servo.force_range) force = std::clamp(force, (*servo.force_range)[0], (*servo.force_range)[1]);
       body->addJointTorque(link, force);
     }
+    for (bullet::StepStartRows* rows : step_start_rows_) rows->capture_start_velocities();
     world_->stepSimulation(scene_.timestep, 0, scene_.timestep);
     time_ += scene_.timestep;
   }
@@ -642,22 +637,21 @@ void BulletWorld::set_body_state(int body, const Pose& pose, const Twist& veloci
 std::size_t BulletWorld::state_size() const {
   std::size_t n = 0;
   for (const auto& a : articulations_) n += 13 + 2 * a.body->getNumLinks();
-  n += 13 * bodies_.size() + controls_.size() + 7 * weld_targets_.size();
+  n += 18 * bodies_.size() + controls_.size() + 7 * weld_targets_.size();
   return n;
 }
 
 State BulletWorld::save() const {
+  // Orientations are saved in the form Bullet keeps them (a multibody's base quaternion, a rigid
+  // body's basis matrix): converting between the two forms is not exact to the bit.
   State s;
   s.time = time_;
   s.values.reserve(state_size());
   auto put3 = [&](const btVector3& v) { s.values.insert(s.values.end(), {v.x(), v.y(), v.z()}); };
-  auto put_pose = [&](const btTransform& t) {
-    put3(t.getOrigin());
-    const btQuaternion q = t.getRotation();
-    s.values.insert(s.values.end(), {q.x(), q.y(), q.z(), q.w()});
-  };
+  auto put_quat = [&](const btQuaternion& q) { s.values.insert(s.values.end(), {q.x(), q.y(), q.z(), q.w()}); };
   for (const auto& a : articulations_) {
-    put_pose(a.body->getBaseWorldTransform());
+    put3(a.body->getBasePos());
+    put_quat(a.body->getWorldToBaseRot());
     put3(a.body->getBaseOmega());
     put3(a.body->getBaseVel());
     for (int j = 0; j < a.body->getNumLinks(); ++j) {
@@ -666,12 +660,17 @@ State BulletWorld::save() const {
     }
   }
   for (const auto& b : bodies_) {
-    put_pose(b.body->getCenterOfMassTransform());
+    const btTransform& t = b.body->getCenterOfMassTransform();
+    put3(t.getOrigin());
+    for (int r = 0; r < 3; ++r) put3(t.getBasis()[r]);
     put3(b.body->getLinearVelocity());
     put3(b.body->getAngularVelocity());
   }
   s.values.insert(s.values.end(), controls_.begin(), controls_.end());
-  for (const Pose& p : weld_targets_) put_pose(bt(p));
+  for (const Pose& p : weld_targets_) {
+    s.values.insert(s.values.end(), {p.position.x(), p.position.y(), p.position.z()});
+    s.values.insert(s.values.end(), {p.orientation.w(), p.orientation.x(), p.orientation.y(), p.orientation.z()});
+  }
   return s;
 }
 
@@ -685,15 +684,15 @@ void BulletWorld::restore(const State& s) {
     i += 3;
     return v;
   };
-  auto get_pose = [&] {
-    const btVector3 p = get3();
+  auto get_quat = [&] {
     const btQuaternion q(s.values[i], s.values[i + 1], s.values[i + 2], s.values[i + 3]);
     i += 4;
-    return btTransform(q, p);
+    return q;
   };
   for (std::size_t k = 0; k < articulations_.size(); ++k) {
     btMultiBody* body = articulations_[k].body.get();
-    body->setBaseWorldTransform(get_pose());
+    body->setBasePos(get3());
+    body->setWorldToBaseRot(get_quat());
     body->setBaseOmega(get3());
     body->setBaseVel(get3());
     for (int j = 0; j < body->getNumLinks(); ++j) {
@@ -704,7 +703,10 @@ void BulletWorld::restore(const State& s) {
     update_kinematics(static_cast<int>(k));
   }
   for (auto& b : bodies_) {
-    const btTransform t = get_pose();
+    btTransform t;
+    t.setOrigin(get3());
+    const btVector3 r0 = get3(), r1 = get3(), r2 = get3();
+    t.setBasis(btMatrix3x3(r0.x(), r0.y(), r0.z(), r1.x(), r1.y(), r1.z(), r2.x(), r2.y(), r2.z()));
     b.body->setCenterOfMassTransform(t);
     b.body->setInterpolationWorldTransform(t);
     b.body->setLinearVelocity(get3());
@@ -716,9 +718,11 @@ void BulletWorld::restore(const State& s) {
   }
   for (double& c : controls_) c = s.values[i++];
   for (std::size_t w = 0; w < weld_targets_.size(); ++w) {
-    const btTransform t = get_pose();
-    weld_targets_[w] = eig(t);
-    welds_[w]->set_target(t.getOrigin(), t.getRotation());
+    Pose p;
+    p.position = Vec3(s.values[i], s.values[i + 1], s.values[i + 2]);
+    p.orientation = Quat(s.values[i + 3], s.values[i + 4], s.values[i + 5], s.values[i + 6]);
+    i += 7;
+    set_weld_target(static_cast<int>(w), p);
   }
   time_ = s.time;
   drop_contact_caches();

@@ -6,20 +6,19 @@
 
 namespace goalbench::physics::bullet {
 
+int island_of(const btMultiBody* body) {
+  // A fixed base's collider is static and in no island (tag -1): take the first moving link's.
+  if (const btMultiBodyLinkCollider* col = body->getBaseCollider(); col && col->getIslandTag() >= 0)
+    return col->getIslandTag();
+  for (int i = 0; i < body->getNumLinks(); ++i)
+    if (const btMultiBodyLinkCollider* col = body->getLink(i).m_collider; col && col->getIslandTag() >= 0)
+      return col->getIslandTag();
+  return -1;
+}
+
 namespace {
 
 constexpr double kUnbounded = 1e30;
-
-btTransform link_world_transform(const btMultiBody* body, int link) {
-  return link < 0 ? body->getBaseWorldTransform() : body->getLink(link).m_cachedWorldTransform;
-}
-
-int island_of(const btMultiBody* body) {
-  if (const btMultiBodyLinkCollider* col = body->getBaseCollider()) return col->getIslandTag();
-  for (int i = 0; i < body->getNumLinks(); ++i)
-    if (const btMultiBodyLinkCollider* col = body->getLink(i).m_collider) return col->getIslandTag();
-  return -1;
-}
 
 void init_row(btMultiBodySolverConstraint& row, btMultiBodyConstraint* owner, int dof,
               const btMultiBodyJacobianData& data) {
@@ -35,33 +34,51 @@ void init_row(btMultiBodySolverConstraint& row, btMultiBodyConstraint* owner, in
   row.m_solverBodyIdB = data.m_fixedBodyId;
 }
 
-// Replaces the row's target: the solver drives the row to change its velocity by dv.
-void set_velocity_change(btMultiBodySolverConstraint& row, double dv, double cfm) {
-  row.m_rhs = dv * row.m_jacDiagABInv;
+// MuJoCo's reference acceleration of a soft constraint with error e and velocity v.
+double reference_acceleration(const Softness& s, double error, double velocity) {
+  const double d = s.impedance, tc = s.time_constant, r = s.damping_ratio;
+  const double b = 2.0 / (d * tc);
+  const double k = 1.0 / (d * tc * tc * r * r);
+  return -b * velocity - k * error;
+}
+
+// Makes `row` soft: its final velocity is d v_ref + (1 - d) v_free (see the header).
+void set_soft_target(btMultiBodySolverConstraint& row, double free_velocity, double reference_velocity,
+                     double impedance) {
+  row.m_rhs = (reference_velocity - free_velocity) * row.m_jacDiagABInv;
   row.m_rhsPenetration = 0;
-  row.m_cfm = cfm;
+  row.m_cfm = (1.0 - impedance) / impedance;
 }
 
 }  // namespace
 
+StepStartRows::StepStartRows(btMultiBody* body, int link, int rows, int type)
+    : btMultiBodyConstraint(body, nullptr, link, -1, rows, false, type), start_qdot_(6 + body->getNumDofs(), 0.0) {}
+
+void StepStartRows::capture_start_velocities() {
+  const btScalar* v = m_bodyA->getVelocityVector();
+  for (std::size_t i = 0; i < start_qdot_.size(); ++i) start_qdot_[i] = v[i];
+}
+
+double StepStartRows::start_velocity(const btMultiBodySolverConstraint& row, const btMultiBodyJacobianData& data) const {
+  const btScalar* jac = &data.m_jacobians[row.m_jacAindex];
+  double v = 0;
+  for (std::size_t i = 0; i < start_qdot_.size(); ++i) v += jac[i] * start_qdot_[i];
+  return v;
+}
+
 SoftWeldConstraint::SoftWeldConstraint(btMultiBody* body, int link, const btVector3& pivot_in_link,
-                                       const btQuaternion& frame_in_link, double time_constant,
-                                       double damping_ratio, double impedance)
-    : btMultiBodyConstraint(body, nullptr, link, -1, 6, false, MULTIBODY_CONSTRAINT_FIXED),
+                                       const btQuaternion& frame_in_link, const Softness& softness)
+    : StepStartRows(body, link, 6, MULTIBODY_CONSTRAINT_FIXED),
       pivot_in_link_(pivot_in_link),
       frame_in_link_(frame_in_link),
-      stiffness_(1.0 / (impedance * impedance * time_constant * time_constant * damping_ratio * damping_ratio)),
-      damping_(2.0 / (impedance * time_constant)),
-      cfm_((1.0 - impedance) / impedance) {
+      softness_(softness) {
   m_data.resize(6);
 }
 
-int SoftWeldConstraint::getIslandIdA() const { return island_of(m_bodyA); }
-
-void SoftWeldConstraint::createConstraintRows(btMultiBodyConstraintArray& rows,
-                                              btMultiBodyJacobianData& data,
+void SoftWeldConstraint::createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
                                               const btContactSolverInfo& info) {
-  const btTransform link = link_world_transform(m_bodyA, m_linkA);
+  const btTransform link = m_linkA < 0 ? m_bodyA->getBaseWorldTransform() : m_bodyA->getLink(m_linkA).m_cachedWorldTransform;
   const btVector3 pivot = link * pivot_in_link_;
   const btQuaternion frame = link.getRotation() * frame_in_link_;
   const btVector3 linear_error = pivot - target_position_;
@@ -76,51 +93,72 @@ void SoftWeldConstraint::createConstraintRows(btMultiBodyConstraintArray& rows,
     btVector3 axis(0, 0, 0);
     axis[i % 3] = 1;
     const bool angular = i >= 3;
-    const btScalar velocity =
-        angular ? fillMultiBodyConstraint(row, data, nullptr, nullptr, axis, zero, pivot, pivot, 0, info,
-                                          -kUnbounded, kUnbounded, true)
-                : fillMultiBodyConstraint(row, data, nullptr, nullptr, zero, axis, pivot, pivot, 0, info,
-                                          -kUnbounded, kUnbounded);
+    const btScalar free_velocity =
+        angular ? fillMultiBodyConstraint(row, data, nullptr, nullptr, axis, zero, pivot, pivot, 0, info, -kUnbounded,
+                                          kUnbounded, true)
+                : fillMultiBodyConstraint(row, data, nullptr, nullptr, zero, axis, pivot, pivot, 0, info, -kUnbounded,
+                                          kUnbounded);
     const double error = angular ? angular_error[i % 3] : linear_error[i % 3];
-    set_velocity_change(row, dt * (-damping_ * velocity - stiffness_ * error), cfm_);
+    const double v0 = start_velocity(row, data);
+    set_soft_target(row, free_velocity, v0 + dt * reference_acceleration(softness_, error, v0), softness_.impedance);
   }
 }
 
-JointDamperConstraint::JointDamperConstraint(btMultiBody* body, std::vector<Joint> joints)
-    : btMultiBodyConstraint(body, nullptr, joints.front().link, -1, static_cast<int>(joints.size()), false,
-                            MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR),
+JointDrivesConstraint::JointDrivesConstraint(btMultiBody* body, std::vector<Joint> joints)
+    : StepStartRows(body, joints.front().link, 3 * static_cast<int>(joints.size()), MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR),
       joints_(std::move(joints)) {
-  finalizeMultiDof();
-}
-
-void JointDamperConstraint::finalizeMultiDof() {
+  // Three rows per joint with fixed Jacobians: passive (+1), lower limit (+1), upper limit (-1).
   allocateJacobiansMultiDof();
-  for (std::size_t r = 0; r < joints_.size(); ++r) {
-    const int row = static_cast<int>(r);
-    btScalar* jac = jacobianA(row);
-    for (int k = 0; k < m_jacSizeBoth; ++k) jac[k] = 0;
-    jac[6 + m_bodyA->getLink(joints_[r].link).m_dofOffset] = 1;
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    const int dof = 6 + m_bodyA->getLink(joints_[j].link).m_dofOffset;
+    for (int r = 0; r < 3; ++r) {
+      btScalar* jac = jacobianA(3 * static_cast<int>(j) + r);
+      for (int k = 0; k < m_jacSizeBoth; ++k) jac[k] = 0;
+      jac[dof] = r == 2 ? -1 : 1;
+    }
   }
   m_numDofsFinalized = m_jacSizeBoth;
 }
 
-int JointDamperConstraint::getIslandIdA() const { return island_of(m_bodyA); }
-
-void JointDamperConstraint::createConstraintRows(btMultiBodyConstraintArray& rows,
-                                                 btMultiBodyJacobianData& data,
+void JointDrivesConstraint::createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
                                                  const btContactSolverInfo& info) {
   const btVector3 zero(0, 0, 0);
   const btScalar dt = info.m_timeStep;
-  for (std::size_t r = 0; r < joints_.size(); ++r) {
-    const int row_index = static_cast<int>(r);
-    btMultiBodySolverConstraint& row = rows.expandNonInitializing();
-    init_row(row, this, row_index, data);
-    const btScalar velocity = fillMultiBodyConstraint(row, data, jacobianA(row_index), nullptr, zero, zero,
-                                                      zero, zero, 0, info, -kUnbounded, kUnbounded);
-    // m_jacDiagABInv is the joint's effective inertia seen by this row.
-    const double inertia = row.m_jacDiagABInv + joints_[r].armature;
-    const double c_dt = joints_[r].damping * dt;
-    set_velocity_change(row, -velocity * c_dt / (inertia + c_dt), 0);
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    const Joint& joint = joints_[j];
+    const int base_row = 3 * static_cast<int>(j);
+    const double v0 = start_qdot_[6 + m_bodyA->getLink(joint.link).m_dofOffset];
+    if (joint.damping > 0 || joint.armature > 0) {
+      btMultiBodySolverConstraint& row = rows.expandNonInitializing();
+      init_row(row, this, base_row, data);
+      const btScalar free_velocity = fillMultiBodyConstraint(row, data, jacobianA(base_row), nullptr, zero, zero, zero,
+                                                             zero, 0, info, -kUnbounded, kUnbounded);
+      // A soft row with compliance R = 1 / (c dt + a) towards v* = a v0 / (c dt + a); m_jacDiagABInv
+      // holds 1 / A, A the row's inverse effective inertia.
+      const double stiffness = joint.damping * dt + joint.armature;
+      const double compliance = 1.0 / stiffness;
+      const double scale = 1.0 / (1.0 / row.m_jacDiagABInv + compliance);
+      row.m_jacDiagABInv = scale;
+      row.m_rhs = (joint.armature * v0 / stiffness - free_velocity) * scale;
+      row.m_rhsPenetration = 0;
+      row.m_cfm = compliance * scale;
+    }
+    if (!joint.limits) continue;
+    const double q = m_bodyA->getJointPos(joint.link);
+    for (int side = 0; side < 2; ++side) {
+      // The row coordinate s = +-(q - limit) is negative while the limit is passed.
+      const double sign = side == 0 ? 1.0 : -1.0;
+      const double s = sign * (q - (*joint.limits)[side]);
+      if (s >= 0) continue;
+      const int row_index = base_row + 1 + side;
+      btMultiBodySolverConstraint& row = rows.expandNonInitializing();
+      init_row(row, this, row_index, data);
+      const btScalar free_velocity = fillMultiBodyConstraint(row, data, jacobianA(row_index), nullptr, zero, zero,
+                                                             zero, zero, 0, info, 0, kUnbounded);
+      const double s_dot0 = sign * v0;
+      set_soft_target(row, free_velocity, s_dot0 + dt * reference_acceleration(joint.limit_softness, s, s_dot0),
+                      joint.limit_softness.impedance);
+    }
   }
 }
 

@@ -1,60 +1,80 @@
 // Constraint rows that give Bullet's Featherstone solver the drives MuJoCo models as soft
 // constraints or implicit passive forces: a soft weld of a link to a moving target (the mocap
-// weld) and implicit viscous joint damping (stable for stiff damping on light links).
+// weld), soft joint limits, and implicit joint damping with armature.
+//
+// Soft rows follow MuJoCo's semantics: the row's velocity at the end of the step is
+// d v_ref + (1 - d) v_free, where v_ref = v0 + dt (-b v0 - k e) is the reference dynamics of the
+// constraint error e from the step's start velocity v0, v_free the velocity without the row, and
+// d the impedance. So a stiff force the row opposes (gravity, a servo) leaks in only by (1 - d).
 #pragma once
+
+#include "goalbench/physics/scene.hpp"
 
 #include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
 
+#include <optional>
 #include <vector>
 
 namespace goalbench::physics::bullet {
 
-// Six rows (3 linear, 3 angular, world axes) pulling a point and frame of a link towards a target.
-// Each row asks for the velocity change dt * (-b v - k e) with b = 2 / (d tc), k = 1 / (d^2 tc^2 r^2)
-// regularised by cfm = (1 - d) / d: MuJoCo's reference acceleration for solref (tc, r), impedance d.
-class SoftWeldConstraint : public btMultiBodyConstraint {
+// The simulation island a multibody's solver rows belong to. Bullet solves rows per island and
+// drops rows whose island is -1, which its own constraints report for a fixed (static) base.
+int island_of(const btMultiBody* body);
+
+// Rows of one multibody that need its velocities at the start of each physics step.
+class StepStartRows : public btMultiBodyConstraint {
  public:
-  SoftWeldConstraint(btMultiBody* body, int link, const btVector3& pivot_in_link,
-                     const btQuaternion& frame_in_link, double time_constant, double damping_ratio,
-                     double impedance);
+  StepStartRows(btMultiBody* body, int link, int rows, int type);
+  // Call before each physics step.
+  void capture_start_velocities();
+  void finalizeMultiDof() override {}
+  int getIslandIdA() const override { return island_of(m_bodyA); }
+  int getIslandIdB() const override { return island_of(m_bodyA); }
+  void debugDraw(btIDebugDraw*) override {}
+
+ protected:
+  // The row's velocity at the step's start, from the Jacobian filled into `row`.
+  double start_velocity(const btMultiBodySolverConstraint& row, const btMultiBodyJacobianData& data) const;
+  std::vector<btScalar> start_qdot_;
+};
+
+// Six rows (3 linear, 3 angular, world axes) pulling a point and frame of a link to a target.
+class SoftWeldConstraint final : public StepStartRows {
+ public:
+  SoftWeldConstraint(btMultiBody* body, int link, const btVector3& pivot_in_link, const btQuaternion& frame_in_link,
+                     const Softness& softness);
 
   void set_target(const btVector3& position, const btQuaternion& orientation) {
     target_position_ = position;
     target_orientation_ = orientation;
   }
-
-  void finalizeMultiDof() override {}
-  int getIslandIdA() const override;
-  int getIslandIdB() const override { return -1; }
   void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
                             const btContactSolverInfo& info) override;
-  void debugDraw(btIDebugDraw*) override {}
 
  private:
   btVector3 pivot_in_link_;
   btQuaternion frame_in_link_;
   btVector3 target_position_{0, 0, 0};
   btQuaternion target_orientation_{0, 0, 0, 1};
-  double stiffness_, damping_, cfm_;
+  Softness softness_;
 };
 
-// One row per damped 1-DoF joint: the velocity after the step is v (m + a) / (m + a + c dt), the
-// implicit-Euler solution of (m + a) dv/dt = -c v for the joint's effective inertia m and armature a.
-class JointDamperConstraint : public btMultiBodyConstraint {
+// Per 1-DoF joint: a passive row whose impulse is -c dt v1 - a (v1 - v0) (implicit-Euler damping
+// c with the armature a added to the joint's inertia, stable for stiff damping on light links),
+// and soft unilateral rows at its limits, active while a limit is passed.
+class JointDrivesConstraint final : public StepStartRows {
  public:
   struct Joint {
-    int link;      // Bullet link index
-    double damping;
-    double armature;
+    int link;  // Bullet link index
+    double damping = 0;
+    double armature = 0;
+    std::optional<std::array<double, 2>> limits;
+    Softness limit_softness;
   };
-  JointDamperConstraint(btMultiBody* body, std::vector<Joint> joints);
+  JointDrivesConstraint(btMultiBody* body, std::vector<Joint> joints);
 
-  void finalizeMultiDof() override;
-  int getIslandIdA() const override;
-  int getIslandIdB() const override { return -1; }
   void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
                             const btContactSolverInfo& info) override;
-  void debugDraw(btIDebugDraw*) override {}
 
  private:
   std::vector<Joint> joints_;

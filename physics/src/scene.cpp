@@ -60,7 +60,11 @@ namespace {
 void validate_shapes(const std::vector<Shape>& shapes, const std::string& owner, bool allow_plane) {
   for (const Shape& s : shapes) {
     const std::string where = owner + " shape '" + s.name + "' (" + to_string(s.type) + ")";
-    if (!s.size.allFinite() || (s.size.array() <= 0.0).any()) fail(where, "sizes must be positive");
+    const int used = s.type == ShapeType::Sphere ? 1
+                     : (s.type == ShapeType::Capsule || s.type == ShapeType::Cylinder || s.type == ShapeType::Plane) ? 2
+                                                                                                                     : 3;
+    if (!s.size.head(used).allFinite() || (s.size.head(used).array() <= 0.0).any())
+      fail(where, "sizes must be positive");
     if (s.type == ShapeType::Mesh && (!s.mesh || s.mesh->vertices.empty()))
       fail(where, "mesh has no vertices");
     if (s.type == ShapeType::Plane && !allow_plane)
@@ -72,6 +76,11 @@ void validate_inertial(const Inertial& in, const std::string& owner, bool moving
   if (!std::isfinite(in.mass) || in.mass < 0) fail(owner, "mass must be finite and >= 0");
   if (moving && in.mass <= 0) fail(owner, "a moving link or body needs a positive mass");
   if (!in.inertia.allFinite() || !in.com.allFinite()) fail(owner, "inertial must be finite");
+}
+
+void validate_softness(const Softness& s, const std::string& where) {
+  if (!(s.time_constant > 0) || !(s.damping_ratio > 0)) fail(where, "time constant and damping ratio must be positive");
+  if (!(s.impedance > 0 && s.impedance < 1)) fail(where, "impedance must lie in (0, 1)");
 }
 
 }  // namespace
@@ -93,6 +102,7 @@ void Scene::validate() const {
         fail(where, "joint '" + l.joint.name + "' has a zero axis");
       if (l.joint.limits && (*l.joint.limits)[0] > (*l.joint.limits)[1])
         fail(where, "joint '" + l.joint.name + "' has lower limit > upper limit");
+      if (l.joint.limits) validate_softness(l.joint.limit_softness, where + " joint '" + l.joint.name + "' limit");
       if (l.joint.damping < 0 || l.joint.armature < 0)
         fail(where, "joint '" + l.joint.name + "' damping and armature must be >= 0");
       validate_shapes(l.collision, where, false);
@@ -121,7 +131,7 @@ void Scene::validate() const {
       fail(where, "no such articulation");
     if (w.link < 0 || w.link >= static_cast<int>(articulations[w.articulation].links.size()))
       fail(where, "no such link");
-    if (!(w.time_constant > 0) || !(w.damping_ratio > 0)) fail(where, "time constant and damping ratio must be positive");
+    validate_softness(w.softness, where);
   }
 }
 

@@ -226,7 +226,7 @@ TEST(Physics, WeldPullsLikeACriticallyDampedSpring) {
   s.articulations.push_back(a);
   TargetWeld weld;
   weld.link = 1;
-  weld.time_constant = 0.02;
+  weld.softness.time_constant = 0.02;
   s.welds.push_back(weld);
   auto world = make_world(s);
   world->set_weld_target(0, Pose{Vec3(0.1, 0, 0), Quat::Identity()});

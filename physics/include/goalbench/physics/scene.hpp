@@ -74,6 +74,14 @@ struct Inertial {
   Mat3 inertia = Mat3::Zero();
 };
 
+// How a soft constraint (a limit, a weld) pulls its error e back: e'' = -(2 / (d tc)) e' - e / (d tc r)^2,
+// blended with the unconstrained motion by the impedance d. MuJoCo's solref = (tc, r) and solimp's d.
+struct Softness {
+  double time_constant = 0.02;
+  double damping_ratio = 1.0;
+  double impedance = 0.95;
+};
+
 enum class JointType { Fixed, Revolute, Prismatic };
 
 const char* to_string(JointType type);
@@ -86,6 +94,7 @@ struct Joint {
   Pose origin;
   Vec3 axis = Vec3::UnitZ();
   std::optional<std::array<double, 2>> limits;  // lower, upper (rad or m)
+  Softness limit_softness;
   double damping = 0.0;   // viscous, N·m·s/rad or N·s/m
   double armature = 0.0;  // rotor inertia added in joint space
   double initial_position = 0.0;
@@ -148,15 +157,12 @@ struct PositionServo {
 };
 
 // A soft 6-D weld of a link to a target pose that the caller moves (MuJoCo's mocap weld).
-// The error e obeys e'' = -(2 / time_constant) e' - (1 / time_constant^2) e (critically damped for
-// damping_ratio 1), the meaning of MuJoCo's solref = (time_constant, damping_ratio).
 struct TargetWeld {
   std::string name;
   int articulation = 0;
   int link = 0;
   Pose link_offset;  // the welded frame in the link's frame
-  double time_constant = 0.02;
-  double damping_ratio = 1.0;
+  Softness softness;
   Pose initial_target;
 };
 

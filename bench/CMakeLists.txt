@@ -1,0 +1,18 @@
+# ---- goalbench_reference --------------------------------------------------------------------
+# The Gymnasium-Robotics Fetch tasks on their original MJCF models in MuJoCo (Debian libmujoco
+# 2.2.2), with the Python env's logic in C++: the reference for `goalbench bench physics` and the
+# parity tests. MuJoCo stays private; the public header only needs Eigen.
+add_library(goalbench_reference
+  reference/fetch_reference.cpp)
+target_include_directories(goalbench_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(goalbench_reference SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
+target_link_libraries(goalbench_reference
+  PUBLIC Eigen3::Eigen
+  PRIVATE ${MUJOCO_LIBRARY})
+target_compile_features(goalbench_reference PUBLIC cxx_std_20)
+# Default location of the reference-assets folder, for the apps (FetchReferenceConfig::reference_dir).
+target_compile_definitions(goalbench_reference
+  PUBLIC GOALBENCH_REFERENCE_DIR_DEFAULT="${GOALBENCH_REFERENCE_DIR}")
+
+# ---- Microbenchmarks (Google Benchmark, GOALBENCH_BENCH) ------------------------------------
+# Reserved for the lead; add the benchmark targets below this line.

@@ -1,0 +1,367 @@
+// URDF -> physics::Articulation. urdfdom parses and checks the standard elements; a second pass over
+// the same text with tinyxml (urdfdom's own parser) reads what urdfdom drops: the joints' document
+// order and the <goalbench> and <contact> extensions.
+#include "goalbench/robots/urdf.hpp"
+
+#include <console_bridge/console.h>
+#include <tinyxml.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <string_view>
+
+namespace goalbench::robots {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string quoted(const std::string& text) { return "'" + text + "'"; }
+
+// urdfdom reports problems through console_bridge and returns null: keep its errors for the
+// exception and pass everything else on to the handler that was there before. console_bridge's
+// handler is global, hence the lock (it only serialises our own loads).
+class ErrorCapture : public console_bridge::OutputHandler {
+ public:
+  ErrorCapture() : lock_(mutex()), previous_(console_bridge::getOutputHandler()) {
+    console_bridge::useOutputHandler(this);
+  }
+  ~ErrorCapture() override {
+    // Twice: console_bridge remembers the handler it replaces, and must not remember this one.
+    console_bridge::useOutputHandler(previous_);
+    console_bridge::useOutputHandler(previous_);
+  }
+  ErrorCapture(const ErrorCapture&) = delete;
+  ErrorCapture& operator=(const ErrorCapture&) = delete;
+
+  void log(const std::string& text, console_bridge::LogLevel level, const char* filename,
+           int line) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
+      errors_ += (errors_.empty() ? "" : "; ") + text;
+    } else if (previous_ != nullptr) {
+      previous_->log(text, level, filename, line);
+    }
+  }
+  const std::string& errors() const { return errors_; }
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+  console_bridge::OutputHandler* previous_;
+  std::string errors_;
+};
+
+// What urdfdom does not keep, read from the raw XML.
+struct Extras {
+  std::map<std::string, int> joint_order;  // position of each <joint> in the file
+  std::map<std::string, double> armature;  // <goalbench armature> by joint
+  std::map<std::string, physics::Material> contact;  // <contact> by link
+};
+
+Extras read_extras(const std::string& text, const std::string& where) {
+  TiXmlDocument doc;
+  doc.Parse(text.c_str());
+  const TiXmlElement* robot = doc.FirstChildElement("robot");  // urdfdom accepted the document
+  Extras extras;
+  int order = 0;
+  for (const TiXmlElement* joint = robot->FirstChildElement("joint"); joint != nullptr;
+       joint = joint->NextSiblingElement("joint")) {
+    const std::string name = joint->Attribute("name");
+    extras.joint_order[name] = order++;
+    const TiXmlElement* ext = joint->FirstChildElement("goalbench");
+    if (ext == nullptr) continue;
+    double armature = 0.0;
+    const int status = ext->QueryDoubleAttribute("armature", &armature);
+    if (status == TIXML_NO_ATTRIBUTE) continue;
+    if (status != TIXML_SUCCESS || armature < 0.0) {
+      throw AssetError(where + ": joint " + quoted(name) +
+                       ": <goalbench armature> must be a number >= 0");
+    }
+    extras.armature[name] = armature;
+  }
+  for (const TiXmlElement* link = robot->FirstChildElement("link"); link != nullptr;
+       link = link->NextSiblingElement("link")) {
+    const TiXmlElement* contact = link->FirstChildElement("contact");
+    if (contact == nullptr) continue;
+    const std::string name = link->Attribute("name");
+    physics::Material material;
+    const std::pair<const char*, double*> fields[] = {
+        {"lateral_friction", &material.sliding_friction},
+        {"spinning_friction", &material.torsional_friction},
+        {"rolling_friction", &material.rolling_friction},
+        {"restitution", &material.restitution}};
+    for (const auto& [tag, value] : fields) {
+      const TiXmlElement* element = contact->FirstChildElement(tag);
+      if (element == nullptr) continue;
+      if (element->QueryDoubleAttribute("value", value) != TIXML_SUCCESS || *value < 0.0) {
+        throw AssetError(where + ": link " + quoted(name) + ": <contact><" + tag +
+                         " value> must be a number >= 0");
+      }
+    }
+    extras.contact[name] = material;
+  }
+  return extras;
+}
+
+physics::Pose to_pose(const urdf::Pose& pose) {
+  const urdf::Rotation& r = pose.rotation;
+  return {physics::Vec3(pose.position.x, pose.position.y, pose.position.z),
+          physics::Quat(r.w, r.x, r.y, r.z).normalized()};
+}
+
+std::array<float, 4> to_rgba(const urdf::Color& c) { return {c.r, c.g, c.b, c.a}; }
+
+bool inside(const fs::path& path, const fs::path& root) {
+  return std::mismatch(root.begin(), root.end(), path.begin(), path.end()).first == root.end();
+}
+
+class UrdfReader {
+ public:
+  UrdfReader(const fs::path& file, const UrdfOptions& options)
+      : where_(file.string()), options_(options) {
+    const fs::path root = options.asset_root.empty() ? fs::absolute(file).parent_path()
+                                                     : fs::absolute(options.asset_root);
+    root_ = fs::weakly_canonical(root);
+    if (!root_.has_filename()) root_ = root_.parent_path();  // "dir/" -> "dir"
+  }
+
+  physics::Articulation read(const std::string& text) {
+    {
+      ErrorCapture capture;
+      try {
+        model_ = urdf::parseURDF(text);
+      } catch (const std::exception& e) {
+        throw AssetError(where_ + ": malformed URDF: " + e.what());
+      }
+      if (!model_) {
+        throw AssetError(where_ + ": malformed URDF: " +
+                         (capture.errors().empty() ? "rejected by urdfdom" : capture.errors()));
+      }
+    }
+    extras_ = read_extras(text, where_);
+
+    physics::Articulation articulation;
+    articulation.name = model_->getName();
+    articulation.fixed_base = true;
+    add_subtree(*model_->getRoot(), -1, articulation);
+    return articulation;
+  }
+
+ private:
+  // Depth first, children in the order their joints appear in the file: parents come before their
+  // children and the numbering is pybullet's.
+  void add_subtree(const urdf::Link& link, int parent, physics::Articulation& articulation) {
+    const int index = static_cast<int>(articulation.links.size());
+    articulation.links.push_back(convert_link(link, parent));
+
+    std::vector<urdf::JointSharedPtr> joints = link.child_joints;
+    std::sort(joints.begin(), joints.end(), [&](const auto& a, const auto& b) {
+      return extras_.joint_order.at(a->name) < extras_.joint_order.at(b->name);
+    });
+    for (const auto& joint : joints) {
+      add_subtree(*model_->getLink(joint->child_link_name), index, articulation);
+    }
+  }
+
+  physics::Link convert_link(const urdf::Link& link, int parent) {
+    physics::Link out;
+    out.name = link.name;
+    out.parent = parent;
+    if (link.parent_joint) out.joint = convert_joint(*link.parent_joint);
+    if (link.inertial) out.inertial = convert_inertial(*link.inertial);
+
+    const auto contact = extras_.contact.find(link.name);
+    for (const auto& collision : link.collision_array) {
+      physics::Shape shape = convert_shape(*collision->geometry, collision->origin, link.name);
+      shape.name = collision->name;
+      if (contact != extras_.contact.end()) shape.material = contact->second;
+      out.collision.push_back(std::move(shape));
+    }
+    for (const auto& visual : link.visual_array) {
+      if (!options_.load_visual_meshes && visual->geometry->type == urdf::Geometry::MESH) continue;
+      physics::Shape shape = convert_shape(*visual->geometry, visual->origin, link.name);
+      shape.name = visual->name;
+      // A visual names a material defined at robot level (or in an earlier link), or defines it.
+      if (const auto named = model_->getMaterial(visual->material_name)) {
+        shape.rgba = to_rgba(named->color);
+      } else if (visual->material) {
+        shape.rgba = to_rgba(visual->material->color);
+      }
+      out.visual.push_back(std::move(shape));
+    }
+    return out;
+  }
+
+  physics::Joint convert_joint(const urdf::Joint& joint) {
+    const auto fail = [&](const std::string& problem) {
+      return AssetError(where_ + ": joint " + quoted(joint.name) + ": " + problem);
+    };
+    physics::Joint out;
+    out.name = joint.name;
+    out.origin = to_pose(joint.parent_to_joint_origin_transform);
+    switch (joint.type) {
+      case urdf::Joint::FIXED:
+        out.type = physics::JointType::Fixed;
+        break;
+      case urdf::Joint::REVOLUTE:
+      case urdf::Joint::CONTINUOUS:
+        out.type = physics::JointType::Revolute;
+        break;
+      case urdf::Joint::PRISMATIC:
+        out.type = physics::JointType::Prismatic;
+        break;
+      case urdf::Joint::FLOATING:
+        throw fail("floating joints are not supported (fixed-base trees only)");
+      case urdf::Joint::PLANAR:
+        throw fail("planar joints are not supported (fixed-base trees only)");
+      default:
+        throw fail("unknown joint type");
+    }
+    if (out.type != physics::JointType::Fixed) {
+      const physics::Vec3 axis(joint.axis.x, joint.axis.y, joint.axis.z);
+      if (axis.norm() < 1e-12) throw fail("the axis has zero length");
+      out.axis = axis.normalized();
+    }
+    // Continuous joints have no limits, whatever their <limit> says.
+    if (joint.type == urdf::Joint::REVOLUTE || joint.type == urdf::Joint::PRISMATIC) {
+      if (!joint.limits) throw fail("needs a <limit>");
+      if (joint.limits->lower > joint.limits->upper) {
+        throw fail("limit lower " + std::to_string(joint.limits->lower) + " > upper " +
+                   std::to_string(joint.limits->upper));
+      }
+      out.limits = std::array<double, 2>{joint.limits->lower, joint.limits->upper};
+    }
+    if (joint.dynamics) out.damping = joint.dynamics->damping;
+    if (const auto it = extras_.armature.find(joint.name); it != extras_.armature.end()) {
+      out.armature = it->second;
+    }
+    return out;
+  }
+
+  // URDF gives the tensor in the inertial frame (origin xyz rpy); ours is about the COM in the
+  // link frame.
+  static physics::Inertial convert_inertial(const urdf::Inertial& inertial) {
+    const physics::Pose frame = to_pose(inertial.origin);
+    physics::Mat3 tensor;
+    tensor << inertial.ixx, inertial.ixy, inertial.ixz,  //
+        inertial.ixy, inertial.iyy, inertial.iyz,        //
+        inertial.ixz, inertial.iyz, inertial.izz;
+    const physics::Mat3 r = frame.orientation.toRotationMatrix();
+    return {inertial.mass, frame.position, r * tensor * r.transpose()};
+  }
+
+  physics::Shape convert_shape(const urdf::Geometry& geometry, const urdf::Pose& origin,
+                               const std::string& link) {
+    physics::Shape shape;
+    shape.local = to_pose(origin);
+    switch (geometry.type) {
+      case urdf::Geometry::BOX: {
+        const auto& box = static_cast<const urdf::Box&>(geometry);
+        shape.type = physics::ShapeType::Box;
+        shape.size = physics::Vec3(box.dim.x, box.dim.y, box.dim.z) / 2.0;
+        break;
+      }
+      case urdf::Geometry::SPHERE:
+        shape.type = physics::ShapeType::Sphere;
+        shape.size = physics::Vec3(static_cast<const urdf::Sphere&>(geometry).radius, 0.0, 0.0);
+        break;
+      case urdf::Geometry::CYLINDER: {
+        const auto& cylinder = static_cast<const urdf::Cylinder&>(geometry);
+        shape.type = physics::ShapeType::Cylinder;
+        shape.size = physics::Vec3(cylinder.radius, cylinder.length / 2.0, 0.0);
+        break;
+      }
+      case urdf::Geometry::MESH: {
+        const auto& mesh = static_cast<const urdf::Mesh&>(geometry);
+        shape.type = physics::ShapeType::Mesh;
+        shape.size = physics::Vec3(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+        shape.mesh = mesh_for(mesh.filename, link);
+        break;
+      }
+    }
+    return shape;
+  }
+
+  // One Mesh per file within a load, shared by every shape that names it.
+  std::shared_ptr<const physics::Mesh> mesh_for(const std::string& filename,
+                                                const std::string& link) {
+    const fs::path path = resolve(filename, link);
+    auto& cached = meshes_[path];
+    if (!cached) {
+      try {
+        cached = load_mesh(path);
+      } catch (const AssetError& e) {
+        throw AssetError(where_ + ": link " + quoted(link) + ": " + e.what());
+      }
+    }
+    return cached;
+  }
+
+  // package://PKG/rest is looked for at root/PKG/rest, then root/rest (pybullet finds the Panda's
+  // package://meshes/... next to its URDF that way); file:// and plain paths at root/path (an
+  // absolute path stays itself). Whatever the spelling, the file must be inside the root.
+  fs::path resolve(const std::string& filename, const std::string& link) const {
+    const auto fail = [&](const std::string& problem) {
+      return AssetError(where_ + ": link " + quoted(link) + ": mesh " + quoted(filename) + " " +
+                        problem);
+    };
+    constexpr std::string_view package = "package://", file = "file://";
+    const std::string_view name = filename;
+    std::vector<fs::path> candidates;
+    if (name.starts_with(package)) {
+      const fs::path rest(name.substr(package.size()));
+      candidates.push_back(root_ / rest);
+      fs::path without_package;
+      for (auto part = rest.begin(); part != rest.end(); ++part) {
+        if (part != rest.begin()) without_package /= *part;
+      }
+      if (!without_package.empty()) candidates.push_back(root_ / without_package);
+    } else if (name.starts_with(file)) {
+      candidates.push_back(root_ / fs::path(name.substr(file.size())));
+    } else if (name.find("://") != std::string_view::npos) {
+      throw fail("uses an unsupported URI scheme (package://, file:// or a path)");
+    } else {
+      candidates.push_back(root_ / fs::path(name));
+    }
+
+    std::string tried;
+    for (const fs::path& candidate : candidates) {
+      std::error_code error;
+      const fs::path path = fs::weakly_canonical(candidate.lexically_normal(), error);
+      if (error) throw fail("cannot be resolved: " + error.message());
+      if (!inside(path, root_)) {
+        throw fail("resolves to " + quoted(path.string()) + ", outside the asset root " +
+                   quoted(root_.string()));
+      }
+      if (fs::is_regular_file(path)) return path;
+      tried += (tried.empty() ? "" : ", ") + quoted(path.string());
+    }
+    throw fail("not found (looked for " + tried + ")");
+  }
+
+  std::string where_;
+  const UrdfOptions& options_;
+  fs::path root_;
+  Extras extras_;
+  urdf::ModelInterfaceSharedPtr model_;
+  std::map<fs::path, std::shared_ptr<const physics::Mesh>> meshes_;
+};
+
+}  // namespace
+
+physics::Articulation load_urdf(const std::filesystem::path& file, const UrdfOptions& options) {
+  if (!fs::is_regular_file(file)) throw AssetError(file.string() + ": no such URDF file");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw AssetError(file.string() + ": cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return UrdfReader(file, options).read(text.str());
+}
+
+}  // namespace goalbench::robots

@@ -1,0 +1,9 @@
+# tasks: the Gym-like Env interface, the registry and the task families.
+add_library(goalbench_tasks
+  src/env.cpp
+  src/registry.cpp
+  src/policies.cpp
+  fetch/fetch.cpp
+  fetch/fetch_expert.cpp)
+target_include_directories(goalbench_tasks PUBLIC include)
+target_link_libraries(goalbench_tasks PUBLIC goalbench_physics PRIVATE goalbench_robots)

@@ -1,0 +1,302 @@
+#include "fetch.hpp"
+
+#include "goalbench/robots/urdf.hpp"
+#include "rotations.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace goalbench::tasks::fetch {
+
+using physics::Body;
+using physics::FrameRef;
+using physics::Pose;
+using physics::Quat;
+using physics::Shape;
+using physics::ShapeType;
+using physics::Vec3;
+
+namespace {
+
+constexpr double kTimestep = 0.002;
+constexpr int kSubsteps = 20;
+constexpr double kControlDt = kTimestep * kSubsteps;  // velocities are observed per control step
+constexpr double kActionScale = 0.05;                 // metres of gripper target motion per unit action
+constexpr double kThreshold = 0.05;
+constexpr int kEpisodeSteps = 50;
+// The reference places its base body at (0.2869, 0.2641, 0) plus the slide joints (slide1 = 0.48).
+const Vec3 kBaseOffset(0.2869, 0.2641 + 0.48, 0.0);
+// The settling procedure moves the gripper target here from the grip frame at q = 0.
+const Vec3 kSettleOffset(-0.498, 0.005, -0.431);
+// The reference pulls the gripper towards this orientation every step (added, then normalised).
+const Quat kGripperDown(1.0, 0.0, 1.0, 0.0);
+
+const physics::Articulation& fetch_robot() {
+  static const physics::Articulation robot = robots::load_urdf(robots::asset_dir() / "robots/fetch/fetch.urdf");
+  return robot;
+}
+
+int require_link(const physics::Articulation& a, const std::string& name) {
+  const int i = a.link_index(name);
+  if (i < 0) throw std::runtime_error("fetch.urdf: no link '" + name + "'");
+  return i;
+}
+
+Shape make_shape(ShapeType type, const Vec3& size, const physics::Material& material,
+                 std::array<float, 4> rgba, const std::string& name) {
+  Shape s;
+  s.type = type;
+  s.size = size;
+  s.material = material;
+  s.rgba = rgba;
+  s.name = name;
+  return s;
+}
+
+Vector to_vector(const Vec3& v) { return Vector(v); }
+
+}  // namespace
+
+FetchConfig reach_config() {
+  FetchConfig c;
+  c.id = "FetchReach-v1";
+  c.has_object = false;
+  c.target_in_the_air = true;
+  c.gripper_extra_height = 0.2;
+  c.base_slide_x = 0.4049;
+  return c;
+}
+
+FetchConfig push_config() {
+  FetchConfig c;
+  c.id = "FetchPush-v1";
+  return c;
+}
+
+FetchConfig slide_config() {
+  FetchConfig c;
+  c.id = "FetchSlide-v1";
+  c.puck = true;
+  c.gripper_extra_height = -0.02;
+  c.obj_range = 0.1;
+  c.target_range = 0.3;
+  c.target_offset = Vec3(0.4, 0.0, 0.0);
+  c.base_slide_x = 0.05;
+  return c;
+}
+
+FetchConfig pick_and_place_config() {
+  FetchConfig c;
+  c.id = "FetchPickAndPlace-v1";
+  c.block_gripper = false;
+  c.target_in_the_air = true;
+  c.gripper_extra_height = 0.2;
+  return c;
+}
+
+namespace {
+
+TaskSpec make_spec(const FetchConfig& c) {
+  TaskSpec s;
+  s.id = c.id;
+  s.observation_dim = c.has_object ? 25 : 10;
+  s.goal_dim = 3;
+  s.action_dim = 4;
+  s.max_episode_steps = kEpisodeSteps;
+  s.substeps = kSubsteps;
+  s.distance_threshold = kThreshold;
+  s.terminate_on_success = false;
+  s.details = c.has_object ? "Fetch arm, object goal (3-D), 25-D observation, 50 steps, threshold 0.05 m"
+                           : "Fetch arm, gripper goal (3-D), 10-D observation, 50 steps, threshold 0.05 m";
+  return s;
+}
+
+}  // namespace
+
+FetchEnv::FetchEnv(const FetchConfig& config, const EnvOptions& options)
+    : Env(make_spec(config), options), config_(config) {
+  const physics::Scene scene = build_scene();
+  build_world(scene);
+  settle_initial_state();
+}
+
+physics::Scene FetchEnv::build_scene() const {
+  physics::Scene scene;
+  scene.timestep = kTimestep;
+
+  physics::Articulation robot = fetch_robot();
+  robot.name = "robot0";
+  robot.base_pose.position = kBaseOffset + Vec3(config_.base_slide_x, 0, 0);
+  const int gripper = require_link(robot, "gripper_link");
+  // The reference's gripper class: stiffer finger limits (solreflimit 0.01 1, solimplimit 0.99 ...).
+  for (const char* finger : {"l_gripper_finger_link", "r_gripper_finger_link"})
+    robot.links[require_link(robot, finger)].joint.limit_softness = {0.01, 1.0, 0.99};
+  scene.articulations.push_back(robot);
+
+  const physics::Material plain;  // MuJoCo's default friction (1, 0.005, 0.0001)
+  physics::Material slippery;
+  slippery.sliding_friction = 0.1;
+  const std::array<float, 4> floor_rgba{0.2f, 0.2f, 0.2f, 1.0f}, table_rgba{0.93f, 0.93f, 0.93f, 1.0f},
+      object_rgba{0.2f, 0.2f, 0.2f, 1.0f};
+
+  Body floor;
+  floor.name = "floor0";
+  floor.is_static = true;
+  floor.pose.position = config_.puck ? Vec3(1.0, 0.75, 0) : Vec3(0.8, 0.75, 0);
+  floor.collision.push_back(make_shape(ShapeType::Plane, config_.puck ? Vec3(1.05, 0.7, 1) : Vec3(0.85, 0.7, 1),
+                                       plain, floor_rgba, "floor0"));
+  floor.visual = floor.collision;
+  scene.bodies.push_back(floor);
+
+  Body table;
+  table.name = "table0";
+  table.is_static = true;
+  table.pose.position = config_.puck ? Vec3(1.32441906, 0.75018422, 0.2) : Vec3(1.3, 0.75, 0.2);
+  table.collision.push_back(make_shape(ShapeType::Box, config_.puck ? Vec3(0.625, 0.45, 0.2) : Vec3(0.25, 0.35, 0.2),
+                                       config_.puck ? slippery : plain, table_rgba, "table0"));
+  table.visual = table.collision;
+  scene.bodies.push_back(table);
+
+  if (config_.has_object) {
+    Body object;
+    object.name = "object0";
+    const double mass = 2.0;
+    object.inertial.mass = mass;
+    // Placed resting on the table (the reference drops it from inside the table top and lets the
+    // settling push it out; resting is where it ends).
+    if (config_.puck) {
+      const double r = 0.025, h = 0.02;
+      object.collision.push_back(make_shape(ShapeType::Cylinder, Vec3(r, h, 1), slippery, object_rgba, "object0"));
+      object.inertial.inertia = Vec3(mass * (3 * r * r + 4 * h * h) / 12, mass * (3 * r * r + 4 * h * h) / 12,
+                                     mass * r * r / 2)
+                                    .asDiagonal();
+      object.pose.position = Vec3(1.7, 1.1, 0.4 + h);
+    } else {
+      const double a = 0.025;
+      object.collision.push_back(make_shape(ShapeType::Box, Vec3(a, a, a), plain, object_rgba, "object0"));
+      object.inertial.inertia = physics::Mat3::Identity() * (mass * (2 * a) * (2 * a) / 6);
+      object.pose.position = Vec3(1.25, 0.53, 0.4 + a);
+    }
+    object.visual = object.collision;
+    object.linear_damping = 0.01;
+    object.angular_damping = 0.01;
+    scene.bodies.push_back(object);
+  }
+
+  physics::TargetWeld weld;
+  weld.name = "robot0:mocap";
+  weld.articulation = 0;
+  weld.link = gripper;
+  weld.softness = {0.02, 1.0, 0.95};  // solref 0.02 1, solimp 0.9 0.95 0.001
+  scene.welds.push_back(weld);
+
+  if (!config_.block_gripper) {
+    for (const char* finger : {"l_gripper_finger_link", "r_gripper_finger_link"}) {
+      physics::PositionServo servo;
+      servo.name = finger;
+      servo.articulation = 0;
+      servo.link = require_link(robot, finger);
+      servo.kp = 30000;
+      servo.control_range = {0.0, 0.2};
+      scene.servos.push_back(servo);
+    }
+  }
+  return scene;
+}
+
+void FetchEnv::settle_initial_state() {
+  const auto& robot = world().scene().articulations[robot_];
+  gripper_link_ = require_link(robot, "gripper_link");
+  grip_link_ = require_link(robot, "grip");
+  r_finger_ = require_link(robot, "r_gripper_finger_link");
+  l_finger_ = require_link(robot, "l_gripper_finger_link");
+  object_ = world().scene().body_index("object0");
+
+  // The weld holds the gripper where it is until the settling target is set.
+  world().set_weld_target(0, world().frame_pose(FrameRef::of_link(robot_, gripper_link_)));
+  const Vec3 target = grip_position() + kSettleOffset + Vec3(0, 0, config_.gripper_extra_height);
+  world().set_weld_target(0, Pose{target, kGripperDown.normalized()});
+  for (int i = 0; i < 10; ++i) {
+    world().step(kSubsteps);
+    after_physics();  // the reference's blocked fingers, with their armature of 100, never move
+  }
+  initial_gripper_ = grip_position();
+  if (object_ >= 0) height_offset_ = world().frame_pose(FrameRef::of_body(object_)).position.z();
+  initial_state_ = world().save();
+}
+
+Vec3 FetchEnv::grip_position() const { return world().frame_pose(FrameRef::of_link(robot_, grip_link_)).position; }
+
+void FetchEnv::initialize_episode(Rng& rng) {
+  world().restore(initial_state_);
+  if (object_ < 0) return;
+  const Eigen::Vector2d start = initial_gripper_.head<2>();
+  std::uniform_real_distribution<double> offset(-config_.obj_range, config_.obj_range);
+  Eigen::Vector2d xy = start;
+  while ((xy - start).norm() < 0.1) xy = start + Eigen::Vector2d(offset(rng), offset(rng));
+  const FrameRef object = FrameRef::of_body(object_);
+  Pose pose = world().frame_pose(object);
+  pose.position.head<2>() = xy;
+  world().set_body_state(object_, pose, world().frame_velocity(object));
+}
+
+Vector FetchEnv::sample_goal(Rng& rng) const {
+  std::uniform_real_distribution<double> offset(-config_.target_range, config_.target_range);
+  Vec3 goal = initial_gripper_;
+  for (int i = 0; i < 3; ++i) goal[i] += offset(rng);
+  if (!config_.has_object) return to_vector(goal);
+  goal += config_.target_offset;
+  goal.z() = height_offset_;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  if (config_.target_in_the_air && unit(rng) < 0.5) goal.z() += std::uniform_real_distribution<double>(0.0, 0.45)(rng);
+  return to_vector(goal);
+}
+
+void FetchEnv::apply_action(const Vector& action) {
+  // The reference's mocap step: the target starts at the gripper's pose, moves by the action, and
+  // its orientation is the gripper's plus (1, 0, 1, 0), normalised.
+  const Pose gripper = world().frame_pose(FrameRef::of_link(robot_, gripper_link_));
+  Pose target;
+  target.position = gripper.position + kActionScale * action.head<3>();
+  target.orientation = Quat(gripper.orientation.coeffs() + kGripperDown.coeffs()).normalized();
+  world().set_weld_target(0, target);
+  if (!config_.block_gripper) {
+    // Relative servo targets: each finger's position plus the fourth action.
+    world().set_servo_control(0, world().joint_position(robot_, l_finger_) + action[3]);
+    world().set_servo_control(1, world().joint_position(robot_, r_finger_) + action[3]);
+  }
+}
+
+void FetchEnv::after_physics() {
+  if (!config_.block_gripper) return;
+  // The reference blocks the gripper by putting both fingers back at 0 after every step.
+  for (int finger : {r_finger_, l_finger_})
+    world().set_joint_state(robot_, finger, 0.0, world().joint_velocity(robot_, finger));
+}
+
+Vector FetchEnv::observation_vector() const {
+  const FrameRef grip = FrameRef::of_link(robot_, grip_link_);
+  const Vec3 grip_pos = world().frame_pose(grip).position;
+  const Vec3 grip_vel = world().frame_velocity(grip).linear * kControlDt;
+  const Eigen::Vector2d fingers(world().joint_position(robot_, r_finger_), world().joint_position(robot_, l_finger_));
+  const Eigen::Vector2d finger_vel =
+      Eigen::Vector2d(world().joint_velocity(robot_, r_finger_), world().joint_velocity(robot_, l_finger_)) * kControlDt;
+  Vector obs(spec().observation_dim);
+  if (object_ < 0) {
+    obs << grip_pos, fingers, grip_vel, finger_vel;
+    return obs;
+  }
+  const FrameRef object = FrameRef::of_body(object_);
+  const Pose pose = world().frame_pose(object);
+  const physics::Twist twist = world().frame_velocity(object);
+  obs << grip_pos, pose.position, pose.position - grip_pos, fingers, mat2euler(pose.orientation.toRotationMatrix()),
+      twist.linear * kControlDt - grip_vel, twist.angular * kControlDt, grip_vel, finger_vel;
+  return obs;
+}
+
+Vector FetchEnv::achieved_goal() const {
+  if (object_ < 0) return to_vector(grip_position());
+  return to_vector(world().frame_pose(FrameRef::of_body(object_)).position);
+}
+
+}  // namespace goalbench::tasks::fetch

@@ -1,0 +1,58 @@
+// The Fetch tasks of Gymnasium-Robotics (FetchReach, FetchPush, FetchSlide, FetchPickAndPlace, -v1)
+// rebuilt on the physics layer: the reference numbers are in docs/tasks.md and tasks.md §3.
+#pragma once
+
+#include "goalbench/tasks/env.hpp"
+
+#include <string>
+
+namespace goalbench::tasks::fetch {
+
+struct FetchConfig {
+  std::string id;
+  bool has_object = true;
+  bool block_gripper = true;
+  bool target_in_the_air = false;
+  bool puck = false;                  // Slide: a cylinder on a long low-friction table
+  double gripper_extra_height = 0.0;
+  double obj_range = 0.15;
+  double target_range = 0.15;
+  physics::Vec3 target_offset = physics::Vec3::Zero();
+  double base_slide_x = 0.405;        // the reference's robot0:slide0
+};
+
+FetchConfig reach_config();
+FetchConfig push_config();
+FetchConfig slide_config();
+FetchConfig pick_and_place_config();
+
+class FetchEnv final : public Env {
+ public:
+  FetchEnv(const FetchConfig& config, const EnvOptions& options);
+
+  Vector sample_goal(Rng& rng) const override;
+  const physics::Vec3& initial_gripper_position() const { return initial_gripper_; }
+  double height_offset() const { return height_offset_; }
+  // The grip frame's position, as observed (achieved goal of Reach).
+  physics::Vec3 grip_position() const;
+
+ protected:
+  void initialize_episode(Rng& rng) override;
+  void apply_action(const Vector& action) override;
+  void after_physics() override;
+  Vector observation_vector() const override;
+  Vector achieved_goal() const override;
+
+ private:
+  physics::Scene build_scene() const;
+  void settle_initial_state();
+
+  FetchConfig config_;
+  int robot_ = 0, object_ = -1;
+  int gripper_link_ = 0, grip_link_ = 0, r_finger_ = 0, l_finger_ = 0;
+  physics::Vec3 initial_gripper_ = physics::Vec3::Zero();
+  double height_offset_ = 0.0;
+  physics::State initial_state_;
+};
+
+}  // namespace goalbench::tasks::fetch

@@ -1,0 +1,174 @@
+#include "fetch_expert.hpp"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+
+namespace goalbench::tasks::fetch {
+namespace {
+
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+
+constexpr double kStep = 0.05;  // metres of target motion per unit action
+
+// Observation layout (tasks.md §3.4): grip position, then (object tasks) object position.
+Vector3d grip_of(const Observation& o) { return o.observation.head<3>(); }
+Vector3d object_of(const Observation& o) { return o.observation.segment<3>(3); }
+
+// An action that moves the gripper towards `target`, at most one full step per axis.
+Vector toward(const Vector3d& grip, const Vector3d& target, double gripper, double gain = 1.5) {
+  Vector a(4);
+  a.head<3>() = ((target - grip) / kStep * gain).cwiseMax(-1.0).cwiseMin(1.0);
+  a[3] = gripper;
+  return a;
+}
+
+class ReachExpert final : public Policy {
+ public:
+  Vector act(const Observation& o) override { return toward(grip_of(o), o.desired_goal, 0.0); }
+};
+
+// Pushes from behind: line up behind the object on the object-goal line, lower, push along it.
+class PushExpert final : public Policy {
+ public:
+  void reset(std::uint64_t) override { phase_ = Phase::Approach; }
+
+  Vector act(const Observation& o) override {
+    const Vector3d grip = grip_of(o), object = object_of(o);
+    const Vector2d to_goal = o.desired_goal.head<2>() - object.head<2>();
+    if (to_goal.norm() < 0.01) return toward(grip, Vector3d(grip.x(), grip.y(), object.z() + 0.05), 0.0);
+    const Vector2d dir = to_goal.normalized();
+    const Vector2d behind = object.head<2>() - dir * kBehind;
+    const double off_line = (grip.head<2>() - behind).norm();
+    switch (phase_) {
+      case Phase::Approach:
+        if (off_line < 0.01) phase_ = Phase::Lower;
+        return toward(grip, Vector3d(behind.x(), behind.y(), object.z() + 0.06), 0.0);
+      case Phase::Lower:
+        if (off_line > 0.03) phase_ = Phase::Approach;
+        if (grip.z() - object.z() < 0.01) phase_ = Phase::Push;
+        return toward(grip, Vector3d(behind.x(), behind.y(), object.z()), 0.0);
+      case Phase::Push: {
+        if (off_line > 0.035) {  // lost the object: go round again
+          phase_ = Phase::Approach;
+          return toward(grip, Vector3d(grip.x(), grip.y(), object.z() + 0.06), 0.0);
+        }
+        // Aim at the spot behind the goal, so the object stops on it; correct sideways drift.
+        const Vector2d aim = o.desired_goal.head<2>() - dir * kBehind;
+        return toward(grip, Vector3d(aim.x(), aim.y(), object.z()), 0.0, 1.0);
+      }
+    }
+    return toward(grip, grip, 0.0);
+  }
+
+ private:
+  enum class Phase { Approach, Lower, Push };
+  static constexpr double kBehind = 0.05;
+  Phase phase_ = Phase::Approach;
+};
+
+// Opens, goes above the object, lowers, closes, carries to the goal.
+class PickAndPlaceExpert final : public Policy {
+ public:
+  void reset(std::uint64_t) override {
+    phase_ = Phase::Above;
+    closing_ = 0;
+  }
+
+  Vector act(const Observation& o) override {
+    const Vector3d grip = grip_of(o), object = object_of(o);
+    const Vector3d above(object.x(), object.y(), object.z() + 0.08);
+    switch (phase_) {
+      case Phase::Above:
+        if ((grip.head<2>() - object.head<2>()).norm() < 0.008) phase_ = Phase::Lower;
+        return toward(grip, above, 1.0);
+      case Phase::Lower:
+        if ((grip.head<2>() - object.head<2>()).norm() > 0.02) phase_ = Phase::Above;
+        if (std::abs(grip.z() - object.z()) < 0.006) phase_ = Phase::Close;
+        return toward(grip, object, 1.0);
+      case Phase::Close:
+        if (++closing_ >= 4) phase_ = Phase::Carry;
+        return toward(grip, object, -1.0);
+      case Phase::Carry:
+        if ((object - grip).norm() > 0.04) {  // dropped it
+          phase_ = Phase::Above;
+          closing_ = 0;
+        }
+        return toward(grip, Vector3d(o.desired_goal) + (grip - object), -1.0);
+    }
+    return toward(grip, grip, 0.0);
+  }
+
+ private:
+  enum class Phase { Above, Lower, Close, Carry };
+  Phase phase_ = Phase::Above;
+  int closing_ = 0;
+};
+
+// Lines up behind the puck and strikes it once, at the speed that friction brings to rest at the
+// goal: v = sqrt(2 mu g d).
+class SlideExpert final : public Policy {
+ public:
+  void reset(std::uint64_t) override {
+    phase_ = Phase::Approach;
+    strike_ = 0;
+  }
+
+  Vector act(const Observation& o) override {
+    const Vector3d grip = grip_of(o), object = object_of(o);
+    const Vector2d to_goal = o.desired_goal.head<2>() - object.head<2>();
+    const Vector2d dir = phase_ == Phase::Approach || phase_ == Phase::Lower ? to_goal.normalized() : dir_;
+    const Vector2d behind = object.head<2>() - dir * kBehind;
+    switch (phase_) {
+      case Phase::Approach:
+        if ((grip.head<2>() - behind).norm() < 0.008) phase_ = Phase::Lower;
+        return toward(grip, Vector3d(behind.x(), behind.y(), object.z() + 0.05), 0.0);
+      case Phase::Lower:
+        if ((grip.head<2>() - behind).norm() > 0.02) phase_ = Phase::Approach;
+        if (grip.z() - object.z() < 0.008) {
+          phase_ = Phase::Strike;
+          dir_ = dir;
+          // Speed the puck needs, as a fraction of the gripper's full speed (one step per 0.04 s).
+          const double distance = std::max(to_goal.norm() - kBehind * 0.0, 0.0);
+          speed_ = std::clamp(kSpeedGain * std::sqrt(2 * kMu * 9.81 * distance) * 0.04 / kStep, 0.05, 1.0);
+        }
+        return toward(grip, Vector3d(behind.x(), behind.y(), object.z()), 0.0);
+      case Phase::Strike: {
+        ++strike_;
+        // Hold the line and the height while moving at the chosen speed; stop past the puck's start.
+        Vector a = toward(grip, Vector3d(grip.x(), grip.y(), object.z()), 0.0);
+        a.head<2>() = dir_ * speed_;
+        if (strike_ > kStrikeSteps) phase_ = Phase::Retreat;
+        return a;
+      }
+      case Phase::Retreat:
+        return toward(grip, Vector3d(grip.x(), grip.y(), object.z() + 0.1), 0.0);
+    }
+    return toward(grip, grip, 0.0);
+  }
+
+ private:
+  enum class Phase { Approach, Lower, Strike, Retreat };
+  static constexpr double kBehind = 0.07;
+  static constexpr double kMu = 0.1;
+  static constexpr double kSpeedGain = 1.0;
+  static constexpr int kStrikeSteps = 4;
+  Phase phase_ = Phase::Approach;
+  Vector2d dir_ = Vector2d::UnitX();
+  double speed_ = 0;
+  int strike_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Policy> make_fetch_expert(const std::string& id) {
+  if (id == "FetchReach-v1") return std::make_unique<ReachExpert>();
+  if (id == "FetchPush-v1") return std::make_unique<PushExpert>();
+  if (id == "FetchSlide-v1") return std::make_unique<SlideExpert>();
+  if (id == "FetchPickAndPlace-v1") return std::make_unique<PickAndPlaceExpert>();
+  return nullptr;
+}
+
+}  // namespace goalbench::tasks::fetch

@@ -1,0 +1,131 @@
+// The Gym-like goal-conditioned task interface.
+#pragma once
+
+#include "goalbench/physics/world.hpp"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace goalbench::tasks {
+
+using Vector = Eigen::VectorXd;
+// A batch of goals, one per row.
+using GoalBatch = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+// Tasks draw randomness only from the generator they are handed.
+using Rng = std::mt19937_64;
+
+struct Observation {
+  Vector observation;
+  Vector achieved_goal;
+  Vector desired_goal;
+};
+
+struct StepResult {
+  Observation observation;
+  double reward = 0.0;
+  bool terminated = false;  // ended on success (only when the option is on)
+  bool truncated = false;   // reached max_episode_steps
+  bool is_success = false;
+};
+
+struct TaskSpec {
+  std::string id;
+  int observation_dim = 0;
+  int goal_dim = 0;
+  int action_dim = 0;
+  int max_episode_steps = 0;
+  int substeps = 0;         // physics steps per env step
+  double distance_threshold = 0.0;
+  bool terminate_on_success = false;  // the task's default
+  std::string details;                // one line for `goalbench list --details`
+};
+
+struct EnvOptions {
+  std::string backend = "bullet";
+  std::optional<bool> terminate_on_success;  // unset: the task's default
+};
+
+// Everything needed to continue an episode exactly: physics, goal, step count, generator.
+struct EnvState {
+  physics::State physics;
+  Vector desired_goal;
+  int elapsed_steps = 0;
+  Rng rng;
+  std::vector<double> task;  // task-specific values (e.g. Fetch's initial gripper position)
+};
+
+class Env {
+ public:
+  virtual ~Env() = default;
+
+  const TaskSpec& spec() const { return spec_; }
+
+  // Starts an episode: the generator is re-seeded with `seed`, so the same seed gives the same
+  // episode bit for bit.
+  Observation reset(std::uint64_t seed);
+  // Clips the action to [-1, 1]. Throws std::invalid_argument for a wrong size or a non-finite entry.
+  StepResult step(const Vector& action);
+
+  // Sparse reward per row: 0 where distance < threshold, else -1.
+  Vector compute_reward(const GoalBatch& achieved, const GoalBatch& desired) const;
+  // 1 where distance < threshold, else 0, per row.
+  Vector is_success(const GoalBatch& achieved, const GoalBatch& desired) const;
+  // The task's goal distance per row (Euclidean unless the task says otherwise).
+  virtual Vector goal_distance(const GoalBatch& achieved, const GoalBatch& desired) const;
+
+  // A goal from the task's goal distribution, given the current episode's start.
+  virtual Vector sample_goal(Rng& rng) const = 0;
+  // Replaces the goal in force; observe() and the next reward use it at once.
+  void set_goal(const Vector& goal);
+  const Vector& desired_goal() const { return goal_; }
+
+  Observation observe() const;
+  int elapsed_steps() const { return elapsed_; }
+  bool terminate_on_success() const { return terminate_on_success_; }
+  void set_terminate_on_success(bool on) { terminate_on_success_ = on; }
+  Rng& rng() { return rng_; }
+
+  EnvState save_state() const;
+  void restore_state(const EnvState& state);
+
+  physics::World& world() { return *world_; }
+  const physics::World& world() const { return *world_; }
+
+ protected:
+  Env(TaskSpec spec, const EnvOptions& options);
+  // Compiles the scene on the chosen backend. Called once by the task's constructor.
+  void build_world(const physics::Scene& scene);
+
+  // Hooks, in the order of an episode.
+  virtual void initialize_episode(Rng& rng) = 0;   // set the physics state; the goal follows
+  virtual void apply_action(const Vector& clipped_action) = 0;
+  virtual void after_physics() {}                  // after the substeps of one env step
+  virtual Vector observation_vector() const = 0;
+  virtual Vector achieved_goal() const = 0;
+  virtual std::vector<double> save_task_state() const { return {}; }
+  virtual void restore_task_state(const std::vector<double>&) {}
+
+ private:
+  TaskSpec spec_;
+  EnvOptions options_;
+  std::unique_ptr<physics::World> world_;
+  Vector goal_;
+  int elapsed_ = 0;
+  bool terminate_on_success_ = false;
+  Rng rng_;
+};
+
+// A policy maps observations to actions in [-1, 1]^action_dim.
+class Policy {
+ public:
+  virtual ~Policy() = default;
+  virtual void reset(std::uint64_t seed) { (void)seed; }
+  virtual Vector act(const Observation& observation) = 0;
+};
+
+}  // namespace goalbench::tasks

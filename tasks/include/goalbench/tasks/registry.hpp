@@ -1,0 +1,23 @@
+// Task ids, their environments and their scripted experts.
+#pragma once
+
+#include "goalbench/tasks/env.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace goalbench::tasks {
+
+// Every registered task id, in a stable order.
+std::vector<std::string> task_ids();
+
+// Throws std::invalid_argument naming the id (and listing the known ones) if it is unknown.
+std::unique_ptr<Env> make_env(const std::string& id, const EnvOptions& options = {});
+
+// A scripted expert written against the public interface of the task, for a task of that id.
+std::unique_ptr<Policy> make_scripted_policy(const std::string& id);
+std::unique_ptr<Policy> make_random_policy(int action_dim);
+std::unique_ptr<Policy> make_zero_policy(int action_dim);
+
+}  // namespace goalbench::tasks

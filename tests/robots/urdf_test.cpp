@@ -1,0 +1,240 @@
+// The URDF loader on small hand-written files: what each element becomes, and one clear error for
+// each kind of bad input.
+#include "goalbench/robots/urdf.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+#include <gmock/gmock.h>
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <numbers>
+#include <vector>
+
+namespace goalbench::robots {
+namespace {
+
+namespace fs = std::filesystem;
+using test::data_dir;
+using test::link_named;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+TEST(LoadUrdf, ShapesInertialsAndJoints) {
+  const physics::Articulation robot = load_urdf(data_dir / "shapes.urdf");
+  EXPECT_EQ(robot.name, "shapes");
+  EXPECT_TRUE(robot.fixed_base);
+  ASSERT_EQ(robot.links.size(), 2u);
+  const physics::Link& base = robot.links[0];
+  const physics::Link& arm = robot.links[1];
+  EXPECT_EQ(base.name, "base");
+  EXPECT_EQ(base.parent, -1);
+  EXPECT_EQ(arm.parent, 0);
+
+  // Box sizes are halved; the second visual finds the robot-level material by name.
+  ASSERT_EQ(base.collision.size(), 1u);
+  EXPECT_EQ(base.collision[0].type, physics::ShapeType::Box);
+  EXPECT_EQ(base.collision[0].name, "body");
+  EXPECT_TRUE(base.collision[0].size.isApprox(physics::Vec3(0.1, 0.2, 0.3)));
+  EXPECT_TRUE(base.collision[0].collides);
+  ASSERT_EQ(base.visual.size(), 2u);
+  EXPECT_EQ(base.visual[1].type, physics::ShapeType::Sphere);
+  EXPECT_EQ(base.visual[1].name, "knob");
+  EXPECT_DOUBLE_EQ(base.visual[1].size.x(), 0.1);
+  EXPECT_TRUE(base.visual[1].local.position.isApprox(physics::Vec3(0, 0, 0.5)));
+  for (const physics::Shape& visual : base.visual) {
+    EXPECT_EQ(visual.rgba, (std::array<float, 4>{1, 0, 0, 1})) << visual.name;
+  }
+  EXPECT_EQ(base.inertial.mass, 0.0);  // no <inertial>
+
+  // Continuous -> revolute without limits, axis normalised, damping and the armature extension.
+  const physics::Joint& spin = arm.joint;
+  EXPECT_EQ(spin.name, "spin");
+  EXPECT_EQ(spin.type, physics::JointType::Revolute);
+  EXPECT_FALSE(spin.limits.has_value());
+  EXPECT_TRUE(spin.axis.isApprox(physics::Vec3::UnitZ()));
+  EXPECT_DOUBLE_EQ(spin.damping, 0.5);
+  EXPECT_DOUBLE_EQ(spin.armature, 0.25);
+  EXPECT_EQ(spin.initial_position, 0.0);
+  EXPECT_TRUE(spin.origin.position.isApprox(physics::Vec3(0, 0, 1)));
+  EXPECT_TRUE(spin.origin.orientation.isApprox(
+      physics::Quat(Eigen::AngleAxisd(std::numbers::pi / 2, physics::Vec3::UnitZ()))));
+
+  // The inertia tensor is turned from the inertial frame into the link frame.
+  EXPECT_DOUBLE_EQ(arm.inertial.mass, 2.0);
+  EXPECT_TRUE(arm.inertial.com.isApprox(physics::Vec3(0.1, 0, 0)));
+  EXPECT_TRUE(arm.inertial.inertia.isApprox(physics::Vec3(2, 1, 3).asDiagonal().toDenseMatrix(),
+                                            1e-12))
+      << arm.inertial.inertia;
+
+  // pybullet's <contact> sets the material of the link's collision shapes.
+  ASSERT_EQ(arm.collision.size(), 2u);
+  for (const physics::Shape& shape : arm.collision) {
+    EXPECT_DOUBLE_EQ(shape.material.sliding_friction, 0.8);
+    EXPECT_DOUBLE_EQ(shape.material.restitution, 0.1);
+    EXPECT_DOUBLE_EQ(shape.material.torsional_friction, physics::Material{}.torsional_friction);
+  }
+  EXPECT_DOUBLE_EQ(base.collision[0].material.sliding_friction, physics::Material{}.sliding_friction);
+
+  // Cylinders keep z as their axis: (radius, half length).
+  EXPECT_EQ(arm.collision[1].type, physics::ShapeType::Cylinder);
+  EXPECT_TRUE(arm.collision[1].size.head<2>().isApprox(Eigen::Vector2d(0.05, 0.2)));
+}
+
+TEST(LoadUrdf, MeshesResolveAndAreSharedWithinALoad) {
+  const physics::Articulation robot = load_urdf(data_dir / "shapes.urdf");
+  const physics::Link& arm = robot.links[1];
+  ASSERT_EQ(arm.visual.size(), 1u);
+  const physics::Shape& visual = arm.visual[0];
+  const physics::Shape& collision = arm.collision[0];
+  EXPECT_EQ(visual.type, physics::ShapeType::Mesh);
+  EXPECT_TRUE(visual.size.isApprox(physics::Vec3(0.1, 0.2, 0.3)));  // the mesh scale
+  EXPECT_TRUE(collision.size.isApprox(physics::Vec3::Ones()));      // no scale given
+  ASSERT_TRUE(visual.mesh);
+  // "package://some_package/cube.obj" and "cube.obj" are the same file: one Mesh.
+  EXPECT_EQ(visual.mesh, collision.mesh);
+  EXPECT_EQ(visual.mesh->vertices.size(), 8u);
+  EXPECT_EQ(visual.mesh->triangles.size(), 12u);
+  EXPECT_EQ(fs::path(visual.mesh->source), fs::weakly_canonical(data_dir / "cube.obj"));
+  EXPECT_EQ(visual.rgba, physics::Shape{}.rgba);  // no material
+
+  UrdfOptions no_visual_meshes;
+  no_visual_meshes.load_visual_meshes = false;
+  const physics::Articulation headless = load_urdf(data_dir / "shapes.urdf", no_visual_meshes);
+  EXPECT_TRUE(headless.links[1].visual.empty());
+  EXPECT_EQ(headless.links[1].collision.size(), 2u);
+  EXPECT_EQ(headless.links[0].visual.size(), 2u);  // primitives stay
+}
+
+TEST(LoadMesh, MergesAllMeshesAndReportsAssimpErrors) {
+  const auto cube = load_mesh(data_dir / "cube.obj");
+  for (const physics::Vec3& v : cube->vertices) EXPECT_DOUBLE_EQ(v.cwiseAbs().maxCoeff(), 0.5);
+  for (const auto& triangle : cube->triangles) {
+    for (int index : triangle) {
+      EXPECT_GE(index, 0);
+      EXPECT_LT(index, static_cast<int>(cube->vertices.size()));
+    }
+  }
+  EXPECT_THAT([] { load_mesh(data_dir / "shapes.urdf"); },
+              ::testing::ThrowsMessage<AssetError>(
+                  AllOf(HasSubstr("shapes.urdf"), HasSubstr("cannot read the mesh"))));
+  EXPECT_THAT([] { load_mesh(data_dir / "nothing.stl"); },
+              ::testing::ThrowsMessage<AssetError>(
+                  AllOf(HasSubstr("nothing.stl"), HasSubstr("no such mesh file"))));
+}
+
+TEST(ForwardKinematics, ComposesJointOriginsAndMotions) {
+  const physics::Articulation robot = load_urdf(data_dir / "shapes.urdf");
+  // The arm's joint frame is turned 90 degrees about z, 1 m up; spinning it 0.5 rad more.
+  const auto poses = forward_kinematics(robot, {0.0, 0.5});
+  ASSERT_EQ(poses.size(), 2u);
+  EXPECT_TRUE(poses[0].position.isZero());
+  EXPECT_TRUE(poses[1].position.isApprox(physics::Vec3(0, 0, 1)));
+  EXPECT_NEAR(poses[1].orientation.angularDistance(physics::Quat(
+                  Eigen::AngleAxisd(std::numbers::pi / 2 + 0.5, physics::Vec3::UnitZ()))),
+              0.0, 1e-12);
+  EXPECT_THROW(forward_kinematics(robot, {0.0}), std::invalid_argument);
+}
+
+TEST(AssetDir, EnvironmentOverridesTheBuildFolder) {
+  EXPECT_TRUE(fs::is_regular_file(asset_dir() / "robots/fetch/fetch.urdf")) << asset_dir();
+  ::setenv("GOALBENCH_ASSETS", "/somewhere/else", 1);
+  EXPECT_EQ(asset_dir(), fs::path("/somewhere/else"));
+  ::unsetenv("GOALBENCH_ASSETS");
+}
+
+// Bad input: each in a fresh temporary folder that acts as the asset root.
+class BadUrdf : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("goalbench_robots_tests_" + std::to_string(::getpid())) /
+           info->name();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "assets");
+  }
+  void TearDown() override { fs::remove_all(dir_.parent_path()); }
+
+  fs::path write_urdf(const std::string& text, const std::string& name = "robot.urdf") {
+    const fs::path path = dir_ / "assets" / name;
+    std::ofstream(path) << text;
+    return path;
+  }
+  // A one-link robot whose collision mesh is `filename`.
+  fs::path write_mesh_urdf(const std::string& filename) {
+    return write_urdf(R"(<robot name="r"><link name="hand"><collision><geometry><mesh filename=")" +
+                      filename + R"("/></geometry></collision></link></robot>)");
+  }
+  static std::string message_of(const fs::path& urdf) {
+    try {
+      load_urdf(urdf);
+    } catch (const AssetError& e) {
+      return e.what();
+    }
+    ADD_FAILURE() << urdf << " loaded";
+    return {};
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(BadUrdf, MalformedXml) {
+  const fs::path urdf = write_urdf(R"(<robot name="r"><link name="a"></robot>)", "broken.urdf");
+  EXPECT_THAT(message_of(urdf), AllOf(HasSubstr(urdf.string()), HasSubstr("malformed URDF")));
+}
+
+TEST_F(BadUrdf, JointToAMissingLinkCarriesUrdfdomsReason) {
+  const fs::path urdf = write_urdf(R"(<robot name="r"><link name="a"/>
+      <joint name="j" type="fixed"><parent link="a"/><child link="ghost"/></joint></robot>)");
+  EXPECT_THAT(message_of(urdf),
+              AllOf(HasSubstr(urdf.string()), HasSubstr("malformed URDF"), HasSubstr("ghost")));
+}
+
+TEST_F(BadUrdf, NonexistentFile) {
+  const fs::path urdf = dir_ / "assets" / "nowhere.urdf";
+  EXPECT_THAT(message_of(urdf), AllOf(HasSubstr(urdf.string()), HasSubstr("no such URDF file")));
+}
+
+TEST_F(BadUrdf, MissingMesh) {
+  const fs::path urdf = write_mesh_urdf("meshes/absent.stl");
+  EXPECT_THAT(message_of(urdf), AllOf(HasSubstr(urdf.string()), HasSubstr("'hand'"),
+                                      HasSubstr("meshes/absent.stl"), HasSubstr("not found")));
+}
+
+TEST_F(BadUrdf, MeshPathsThatLeaveTheAssetRoot) {
+  // A real file just outside the root, so only the containment rule can refuse it.
+  std::ofstream(dir_ / "secret.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  fs::create_symlink(dir_ / "secret.obj", dir_ / "assets" / "link.obj");
+  for (const std::string& filename : std::vector<std::string>{
+           "../secret.obj", "../../etc/passwd", "sub/../../secret.obj", "package://pkg/../../secret.obj",
+        "file://" + (dir_ / "secret.obj").string(), (dir_ / "secret.obj").string(), "link.obj"}) {
+    const fs::path urdf = write_mesh_urdf(filename);
+    EXPECT_THAT(message_of(urdf), AllOf(HasSubstr(urdf.string()), HasSubstr("'hand'"),
+                                        HasSubstr(filename), HasSubstr("outside the asset root")))
+        << filename;
+  }
+}
+
+TEST_F(BadUrdf, UnsupportedJointsAndExtensions) {
+  const auto robot = [](const std::string& joint) {
+    return R"(<robot name="r"><link name="a"/><link name="b"/>)" + joint + "</robot>";
+  };
+  const fs::path floating = write_urdf(robot(
+      R"(<joint name="free" type="floating"><parent link="a"/><child link="b"/></joint>)"));
+  EXPECT_THAT(message_of(floating),
+              AllOf(HasSubstr(floating.string()), HasSubstr("'free'"), HasSubstr("floating")));
+
+  const fs::path planar = write_urdf(robot(
+      R"(<joint name="flat" type="planar"><parent link="a"/><child link="b"/></joint>)"));
+  EXPECT_THAT(message_of(planar), AllOf(HasSubstr("'flat'"), HasSubstr("planar")));
+
+  const fs::path armature = write_urdf(robot(
+      R"(<joint name="j" type="fixed"><parent link="a"/><child link="b"/>
+         <goalbench armature="heavy"/></joint>)"));
+  EXPECT_THAT(message_of(armature), AllOf(HasSubstr("'j'"), HasSubstr("armature")));
+}
+
+}  // namespace
+}  // namespace goalbench::robots

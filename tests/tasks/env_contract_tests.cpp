@@ -1,0 +1,194 @@
+// The contract every registered task keeps: shapes, rewards against distances, determinism,
+// exact save/restore, mid-episode goals, clear errors. Parameterised over the registry, so every
+// new task family is held to it by adding its ids.
+#include "goalbench/tasks/registry.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace goalbench::tasks {
+namespace {
+
+class EnvContract : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override { env = make_env(GetParam()); }
+  std::unique_ptr<Env> env;
+};
+
+Vector fixed_action(const TaskSpec& spec, int t) {
+  Vector a(spec.action_dim);
+  for (int i = 0; i < spec.action_dim; ++i) a[i] = std::sin(0.7 * t + 1.3 * i);
+  return a;
+}
+
+TEST_P(EnvContract, ShapesMatchTheSpec) {
+  const TaskSpec& spec = env->spec();
+  const Observation o = env->reset(1);
+  EXPECT_EQ(o.observation.size(), spec.observation_dim);
+  EXPECT_EQ(o.achieved_goal.size(), spec.goal_dim);
+  EXPECT_EQ(o.desired_goal.size(), spec.goal_dim);
+  EXPECT_TRUE(o.observation.allFinite());
+  const StepResult r = env->step(Vector::Zero(spec.action_dim));
+  EXPECT_EQ(r.observation.observation.size(), spec.observation_dim);
+  EXPECT_EQ(env->elapsed_steps(), 1);
+}
+
+TEST_P(EnvContract, RewardAndSuccessFollowTheDistanceAndThreshold) {
+  const TaskSpec& spec = env->spec();
+  const double th = spec.distance_threshold;
+  env->reset(2);
+  Rng rng(7);
+  const Vector base = env->sample_goal(rng);
+  // Rows at distances just inside, at, and beyond the threshold along a fixed direction.
+  const std::vector<double> distances = {0.0, 0.5 * th, 0.999 * th, th, 1.001 * th, 3 * th};
+  GoalBatch achieved(distances.size(), spec.goal_dim), desired(distances.size(), spec.goal_dim);
+  Vector dir = Vector::Ones(spec.goal_dim).normalized();
+  for (std::size_t i = 0; i < distances.size(); ++i) {
+    desired.row(i) = base.transpose();
+    achieved.row(i) = (base + dir * distances[i]).transpose();
+  }
+  const Vector d = env->goal_distance(achieved, desired);
+  const Vector reward = env->compute_reward(achieved, desired);
+  const Vector success = env->is_success(achieved, desired);
+  for (std::size_t i = 0; i < distances.size(); ++i) {
+    const bool inside = d[i] < th;
+    EXPECT_EQ(reward[i], inside ? 0.0 : -1.0) << "row " << i << " distance " << d[i];
+    EXPECT_EQ(success[i], inside ? 1.0 : 0.0);
+  }
+  EXPECT_EQ(reward[0], 0.0);
+  EXPECT_EQ(reward[5], -1.0);
+  // The reward step() returns agrees with compute_reward on the same goals.
+  const StepResult r = env->step(Vector::Zero(spec.action_dim));
+  const Vector again = env->compute_reward(r.observation.achieved_goal.transpose(), r.observation.desired_goal.transpose());
+  EXPECT_EQ(r.reward, again[0]);
+  EXPECT_EQ(r.is_success, again[0] == 0.0);
+}
+
+TEST_P(EnvContract, SameSeedSameTrajectoryBitForBit) {
+  auto other = make_env(GetParam());
+  const Observation a0 = env->reset(42), b0 = other->reset(42);
+  ASSERT_EQ(a0.observation, b0.observation);
+  ASSERT_EQ(a0.desired_goal, b0.desired_goal);
+  for (int t = 0; t < 20; ++t) {
+    const StepResult a = env->step(fixed_action(env->spec(), t));
+    const StepResult b = other->step(fixed_action(env->spec(), t));
+    ASSERT_EQ(a.observation.observation, b.observation.observation) << "step " << t;
+    ASSERT_EQ(a.reward, b.reward);
+  }
+  // A reset with the same seed after an episode starts the same again.
+  EXPECT_EQ(env->reset(42).observation, a0.observation);
+  EXPECT_NE(env->reset(43).desired_goal, a0.desired_goal);
+}
+
+TEST_P(EnvContract, SaveStepRestoreStepGivesTheSameStates) {
+  env->reset(3);
+  for (int t = 0; t < 5; ++t) env->step(fixed_action(env->spec(), t));
+  const EnvState saved = env->save_state();
+  std::vector<Vector> first;
+  for (int t = 5; t < 15; ++t) first.push_back(env->step(fixed_action(env->spec(), t)).observation.observation);
+  env->restore_state(saved);
+  EXPECT_EQ(env->elapsed_steps(), 5);
+  for (int t = 5; t < 15; ++t)
+    ASSERT_EQ(env->step(fixed_action(env->spec(), t)).observation.observation, first[t - 5]) << "step " << t;
+}
+
+TEST_P(EnvContract, SetGoalMidEpisodeTakesEffectAtOnce) {
+  env->reset(4);
+  env->step(Vector::Zero(env->spec().action_dim));
+  const Observation before = env->observe();
+  // A goal exactly at the achieved goal: the next observation shows it and the reward is 0.
+  env->set_goal(before.achieved_goal);
+  EXPECT_EQ(env->observe().desired_goal, before.achieved_goal);
+  const Vector here = env->compute_reward(before.achieved_goal.transpose(), env->observe().desired_goal.transpose());
+  EXPECT_EQ(here[0], 0.0);
+  // A goal far away: the step's reward is -1 and desired_goal is the new one.
+  Vector far = before.achieved_goal;
+  far[0] += 10 * env->spec().distance_threshold + 1.0;
+  env->set_goal(far);
+  const StepResult r = env->step(Vector::Zero(env->spec().action_dim));
+  EXPECT_EQ(r.observation.desired_goal, far);
+  EXPECT_EQ(r.reward, -1.0);
+}
+
+TEST_P(EnvContract, EpisodeTruncatesAtItsLength) {
+  env->reset(5);
+  StepResult r;
+  for (int t = 0; t < env->spec().max_episode_steps; ++t) {
+    EXPECT_FALSE(r.truncated);
+    r = env->step(Vector::Zero(env->spec().action_dim));
+  }
+  EXPECT_TRUE(r.truncated);
+}
+
+TEST_P(EnvContract, TerminatesOnSuccessOnlyWhenAsked) {
+  env->set_terminate_on_success(true);
+  env->reset(6);
+  env->step(Vector::Zero(env->spec().action_dim));
+  env->set_goal(env->observe().achieved_goal);
+  // The goal sits where the achieved goal is; a zero action keeps it within the threshold.
+  StepResult r = env->step(Vector::Zero(env->spec().action_dim));
+  EXPECT_TRUE(r.is_success);
+  EXPECT_TRUE(r.terminated);
+  env->set_terminate_on_success(false);
+  env->set_goal(env->observe().achieved_goal);
+  r = env->step(Vector::Zero(env->spec().action_dim));
+  EXPECT_TRUE(r.is_success);
+  EXPECT_FALSE(r.terminated);
+}
+
+TEST_P(EnvContract, BadActionsAreRefusedClearly) {
+  env->reset(7);
+  const int n = env->spec().action_dim;
+  try {
+    env->step(Vector::Zero(n + 1));
+    FAIL() << "accepted a wrong-size action";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(std::to_string(n + 1)), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(GetParam()), std::string::npos) << e.what();
+  }
+  Vector nan = Vector::Zero(n);
+  nan[n - 1] = std::numeric_limits<double>::quiet_NaN();
+  try {
+    env->step(nan);
+    FAIL() << "accepted a NaN action";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(env->elapsed_steps(), 0);  // nothing was stepped
+  // Out-of-range actions are clipped: 5 behaves as 1.
+  auto other = make_env(GetParam());
+  other->reset(7);
+  const Vector big = Vector::Constant(n, 5.0), one = Vector::Ones(n);
+  EXPECT_EQ(env->step(big).observation.observation, other->step(one).observation.observation);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllTasks, EnvContract, ::testing::ValuesIn(task_ids()),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
+
+TEST(Registry, UnknownTaskIdIsAClearError) {
+  try {
+    make_env("FetchPsuh-v1");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("FetchPsuh-v1"), std::string::npos);
+    EXPECT_NE(msg.find("FetchPush-v1"), std::string::npos);  // lists the known ids
+  }
+  EXPECT_THROW(make_scripted_policy("nope"), std::invalid_argument);
+}
+
+TEST(Registry, ListsTheFetchTasks) {
+  const auto ids = task_ids();
+  for (const char* id : {"FetchReach-v1", "FetchPush-v1", "FetchSlide-v1", "FetchPickAndPlace-v1"})
+    EXPECT_NE(std::find(ids.begin(), ids.end(), id), ids.end()) << id;
+}
+
+}  // namespace
+}  // namespace goalbench::tasks

@@ -1,0 +1,144 @@
+// The Fetch tasks: the reference's numbers, solvability by the scripted experts, and parity with
+// the reference MJCF stepped in MuJoCo.
+#include "../../tasks/fetch/fetch.hpp"
+#include "goalbench/reference/fetch_reference.hpp"
+#include "goalbench/tasks/registry.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace goalbench::tasks {
+namespace {
+
+const std::filesystem::path kReference = GOALBENCH_TEST_REFERENCE_DIR;
+
+double expert_success_rate(const std::string& id, int episodes) {
+  auto env = make_env(id);
+  auto expert = make_scripted_policy(id);
+  int successes = 0;
+  for (int e = 0; e < episodes; ++e) {
+    Observation o = env->reset(1000 + e);
+    expert->reset(e);
+    StepResult r;
+    for (int t = 0; t < env->spec().max_episode_steps; ++t) {
+      r = env->step(expert->act(o));
+      o = r.observation;
+    }
+    successes += r.is_success;  // success at the end of the episode, as the reference evaluates
+  }
+  return static_cast<double>(successes) / episodes;
+}
+
+TEST(FetchExperts, ReachSucceeds) { EXPECT_GE(expert_success_rate("FetchReach-v1", 100), 0.99); }
+TEST(FetchExperts, PushSucceeds) { EXPECT_GE(expert_success_rate("FetchPush-v1", 100), 0.90); }
+TEST(FetchExperts, PickAndPlaceSucceeds) { EXPECT_GE(expert_success_rate("FetchPickAndPlace-v1", 100), 0.90); }
+TEST(FetchExperts, SlideSucceeds) { EXPECT_GE(expert_success_rate("FetchSlide-v1", 100), 0.30); }
+
+TEST(Fetch, ObservationLayoutIsTheReferenceOne) {
+  auto env = make_env("FetchPush-v1");
+  const Observation o = env->reset(11);
+  const Vector& x = o.observation;
+  // object - grip, and the achieved goal is the object position.
+  EXPECT_TRUE(x.segment<3>(6).isApprox(x.segment<3>(3) - x.head<3>()));
+  EXPECT_EQ(o.achieved_goal, x.segment<3>(3));
+  // The block starts resting on the table, upright, 0.1 m or more from the gripper in xy.
+  EXPECT_NEAR(x[5], 0.425, 2e-3);
+  EXPECT_NEAR(x.segment<3>(11).norm(), 0.0, 1e-2);
+  EXPECT_GE((x.segment<2>(3) - x.head<2>()).norm(), 0.1);
+  // Blocked gripper: fingers at 0.
+  EXPECT_EQ(x[9], 0.0);
+  EXPECT_EQ(x[10], 0.0);
+}
+
+TEST(Fetch, GoalDistributionsHaveTheReferenceRanges) {
+  for (const std::string id : {"FetchPush-v1", "FetchSlide-v1", "FetchPickAndPlace-v1", "FetchReach-v1"}) {
+    auto env = make_env(id);
+    env->reset(0);
+    auto& fetch = dynamic_cast<fetch::FetchEnv&>(*env);
+    const physics::Vec3 start = fetch.initial_gripper_position();
+    const double range = id == "FetchSlide-v1" ? 0.3 : 0.15;
+    const double dx = id == "FetchSlide-v1" ? 0.4 : 0.0;
+    Rng rng(5);
+    int in_air = 0;
+    for (int i = 0; i < 2000; ++i) {
+      const Vector g = env->sample_goal(rng);
+      EXPECT_LE(std::abs(g[0] - start.x() - dx), range + 1e-12) << id;
+      EXPECT_LE(std::abs(g[1] - start.y()), range + 1e-12) << id;
+      if (id == "FetchReach-v1") {
+        EXPECT_LE(std::abs(g[2] - start.z()), range + 1e-12);
+      } else {
+        EXPECT_GE(g[2], fetch.height_offset() - 1e-12);
+        EXPECT_LE(g[2], fetch.height_offset() + 0.45 + 1e-12);
+        in_air += g[2] > fetch.height_offset();
+      }
+    }
+    if (id == "FetchPickAndPlace-v1") {
+      EXPECT_NEAR(in_air / 2000.0, 0.5, 0.05);
+    }
+    if (id == "FetchPush-v1" || id == "FetchSlide-v1") {
+      EXPECT_EQ(in_air, 0);
+    }
+  }
+}
+
+TEST(Fetch, PickAndPlaceFingersOpenAndClose) {
+  auto env = make_env("FetchPickAndPlace-v1");
+  Observation o = env->reset(0);
+  Vector open(4);
+  open << 0, 0, 0, 1;
+  for (int i = 0; i < 5; ++i) o = env->step(open).observation;
+  EXPECT_NEAR(o.observation[9], 0.05, 2e-3);  // the finger's upper limit
+  EXPECT_NEAR(o.observation[10], 0.05, 2e-3);
+  Vector close(4);
+  close << 0, 0, 0, -1;
+  for (int i = 0; i < 5; ++i) o = env->step(close).observation;
+  EXPECT_LT(o.observation[9], 2e-3);
+}
+
+class FetchParity : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    if (!std::filesystem::exists(kReference / "gymnasium-robotics/fetch")) GTEST_SKIP() << "no reference assets";
+  }
+};
+
+// Our settled gripper starts where the reference's does (tasks.md §3.6).
+TEST_P(FetchParity, InitialGripperPositionMatchesTheReference) {
+  auto env = make_env(GetParam());
+  reference::FetchReference ref({GetParam(), kReference});
+  const auto& fetch = dynamic_cast<const fetch::FetchEnv&>(*env);
+  const double error = (fetch.initial_gripper_position() - ref.initial_gripper_xpos()).norm();
+  EXPECT_LT(error, 0.005) << "ours " << fetch.initial_gripper_position().transpose() << " reference "
+                          << ref.initial_gripper_xpos().transpose();
+}
+
+INSTANTIATE_TEST_SUITE_P(Fetch, FetchParity,
+                         ::testing::Values("FetchReach-v1", "FetchPush-v1", "FetchSlide-v1", "FetchPickAndPlace-v1"),
+                         [](const auto& info) { return info.param.substr(5, info.param.size() - 8); });
+
+// A constant action moves our gripper by what it moves the reference's, in free space.
+TEST(FetchParityMotion, ConstantActionsMoveTheGripperAsTheReferenceDoes) {
+  if (!std::filesystem::exists(kReference / "gymnasium-robotics/fetch")) GTEST_SKIP() << "no reference assets";
+  const std::vector<std::pair<Eigen::Vector4d, int>> cases = {
+      {Eigen::Vector4d(1, 0, 0, 0), 4}, {Eigen::Vector4d(0, 1, 0, 0), 8}, {Eigen::Vector4d(0, 0, 1, 0), 6},
+      {Eigen::Vector4d(-0.5, 0.5, -0.5, 0), 5}};
+  for (const auto& [action, steps] : cases) {
+    auto env = make_env("FetchReach-v1");
+    reference::FetchReference ref({"FetchReach-v1", kReference});
+    env->reset(0);
+    ref.reset();
+    const auto& fetch = dynamic_cast<const fetch::FetchEnv&>(*env);
+    const physics::Vec3 ours0 = fetch.grip_position(), ref0 = ref.grip_position();
+    for (int t = 0; t < steps; ++t) {
+      env->step(action);
+      ref.step(action);
+    }
+    const physics::Vec3 ours = fetch.grip_position() - ours0, theirs = ref.grip_position() - ref0;
+    EXPECT_LT((ours - theirs).norm(), 0.1 * theirs.norm() + 0.002)
+        << "action " << action.transpose() << ": ours " << ours.transpose() << " reference " << theirs.transpose();
+  }
+}
+
+}  // namespace
+}  // namespace goalbench::tasks
