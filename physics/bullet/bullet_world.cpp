@@ -242,6 +242,9 @@ BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
   info.m_numIterations = scene_.solver_iterations;
   info.m_timeStep = scene_.timestep;
   info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
+  // MuJoCo's friction is soft: regularised by (1 - d) / d of the contact impedance d, so a body
+  // pressed hard on a surface still creeps where a force pulls it (the gripper settling on the table).
+  info.m_frictionCFM = (1.0 - scene_.contact_impedance) / scene_.contact_impedance;
 
   for (std::size_t i = 0; i < scene_.articulations.size(); ++i) build_articulation(static_cast<int>(i));
   for (std::size_t i = 0; i < scene_.bodies.size(); ++i) build_body(static_cast<int>(i));
@@ -538,6 +541,8 @@ void BulletWorld::step(int n) {
     world_->stepSimulation(scene_.timestep, 0, scene_.timestep);
     time_ += scene_.timestep;
   }
+  // Link frames as restore() computes them, so reads after a step and after a restore agree to the bit.
+  for (std::size_t a = 0; a < articulations_.size(); ++a) update_kinematics(static_cast<int>(a));
 }
 
 void BulletWorld::set_servo_control(int servo, double control) {

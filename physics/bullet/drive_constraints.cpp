@@ -87,20 +87,40 @@ void SoftWeldConstraint::createConstraintRows(btMultiBodyConstraintArray& rows, 
   const btVector3 angular_error = rotation_error.getAxis() * rotation_error.getAngle();
   const btScalar dt = info.m_timeStep;
   const btVector3 zero(0, 0, 0);
+  const int first = rows.size();
+  double free_velocity[6], inverse_inertia[6];
   for (int i = 0; i < 6; ++i) {
     btMultiBodySolverConstraint& row = rows.expandNonInitializing();
     init_row(row, this, i, data);
     btVector3 axis(0, 0, 0);
     axis[i % 3] = 1;
-    const bool angular = i >= 3;
-    const btScalar free_velocity =
-        angular ? fillMultiBodyConstraint(row, data, nullptr, nullptr, axis, zero, pivot, pivot, 0, info, -kUnbounded,
-                                          kUnbounded, true)
-                : fillMultiBodyConstraint(row, data, nullptr, nullptr, zero, axis, pivot, pivot, 0, info, -kUnbounded,
-                                          kUnbounded);
-    const double error = angular ? angular_error[i % 3] : linear_error[i % 3];
+    free_velocity[i] =
+        i >= 3 ? fillMultiBodyConstraint(row, data, nullptr, nullptr, axis, zero, pivot, pivot, 0, info, -kUnbounded,
+                                         kUnbounded, true)
+               : fillMultiBodyConstraint(row, data, nullptr, nullptr, zero, axis, pivot, pivot, 0, info, -kUnbounded,
+                                         kUnbounded);
+    // Bullet stores 0 for a row the link cannot move along (a singular pose).
+    inverse_inertia[i] = row.m_jacDiagABInv > 0 ? 1.0 / row.m_jacDiagABInv : 0.0;
+  }
+  // The regulariser R = (1 - d) / d W uses one weight W for the three linear and one for the three
+  // angular rows (their mean inverse inertia), as MuJoCo weighs by body rather than by row: near a
+  // singular arm pose one row's inverse inertia vanishes, and a per-row R would let that row
+  // demand unbounded joint velocities.
+  const double weight[2] = {(inverse_inertia[0] + inverse_inertia[1] + inverse_inertia[2]) / 3,
+                            (inverse_inertia[3] + inverse_inertia[4] + inverse_inertia[5]) / 3};
+  const double d = softness_.impedance;
+  for (int i = 0; i < 6; ++i) {
+    btMultiBodySolverConstraint& row = rows[first + i];
+    const double error = i >= 3 ? angular_error[i % 3] : linear_error[i % 3];
     const double v0 = start_velocity(row, data);
-    set_soft_target(row, free_velocity, v0 + dt * reference_acceleration(softness_, error, v0), softness_.impedance);
+    const double reference = v0 + dt * reference_acceleration(softness_, error, v0);
+    const double compliance = (1.0 - d) / d * weight[i / 3];
+    const double total = inverse_inertia[i] + compliance;
+    const double scale = total > 0 ? 1.0 / total : 0.0;
+    row.m_jacDiagABInv = scale;
+    row.m_rhs = (reference - free_velocity[i]) * scale;
+    row.m_rhsPenetration = 0;
+    row.m_cfm = compliance * scale;
   }
 }
 

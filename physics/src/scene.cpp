@@ -87,6 +87,7 @@ void validate_softness(const Softness& s, const std::string& where) {
 
 void Scene::validate() const {
   if (!(timestep > 0) || !std::isfinite(timestep)) fail("timestep", "must be positive");
+  if (!(contact_impedance > 0 && contact_impedance < 1)) fail("contact_impedance", "must lie in (0, 1)");
   for (const Articulation& a : articulations) {
     const std::string art = "articulation '" + a.name + "'";
     if (a.links.empty()) fail(art, "has no links");

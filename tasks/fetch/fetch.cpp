@@ -123,6 +123,9 @@ FetchEnv::FetchEnv(const FetchConfig& config, const EnvOptions& options)
 physics::Scene FetchEnv::build_scene() const {
   physics::Scene scene;
   scene.timestep = kTimestep;
+  // Friction creep as slow as lets the pressed gripper settle where the reference's does (the
+  // reference's robot geoms have solimp 0.99; Bullet's friction rows weigh the regulariser differently).
+  scene.contact_impedance = 0.999;
 
   physics::Articulation robot = fetch_robot();
   robot.name = "robot0";

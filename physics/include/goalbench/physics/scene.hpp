@@ -174,6 +174,8 @@ struct Scene {
   double timestep = 0.002;
   Vec3 gravity = Vec3(0, 0, -9.81);
   int solver_iterations = 50;
+  // MuJoCo's contact impedance d (solimp): friction is regularised by (1 - d) / d.
+  double contact_impedance = 0.9;
   std::vector<Articulation> articulations;
   std::vector<Body> bodies;
   std::vector<PositionServo> servos;
