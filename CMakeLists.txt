@@ -14,6 +14,12 @@ option(GOALBENCH_TESTS "Build the tests" ON)
 option(GOALBENCH_BENCH "Build the Google Benchmark microbenchmarks" ON)
 
 add_compile_options(-Wall -Wextra)
+# GCC 12 reports uninitialised lanes and out-of-bounds 8-wide loads (on 3-vectors, in branches never
+# taken) inside its own AVX-512 intrinsics when it inlines Eigen's
+# packet code (a known false positive of that compiler with Eigen 3.4); the code is not ours.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-maybe-uninitialized -Wno-array-bounds)
+endif()
 if(GOALBENCH_NATIVE)
   add_compile_options(-march=native)
 endif()

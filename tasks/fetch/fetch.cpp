@@ -126,11 +126,16 @@ physics::Scene FetchEnv::build_scene() const {
   // Friction creep as slow as lets the pressed gripper settle where the reference's does (the
   // reference's robot geoms have solimp 0.99; Bullet's friction rows weigh the regulariser differently).
   scene.contact_impedance = 0.999;
+  scene.solver_iterations = 50;  // fewer leave the stiff finger servo against its limit unconverged
 
   physics::Articulation robot = fetch_robot();
   robot.name = "robot0";
   robot.base_pose.position = kBaseOffset + Vec3(config_.base_slide_x, 0, 0);
   const int gripper = require_link(robot, "gripper_link");
+  // The reference's torso (damping 1e7) and head never move in these tasks and nothing observes
+  // them: fixed joints here, at their model pose, save the solver their rows.
+  for (const char* joint : {"torso_lift_joint", "head_pan_joint", "head_tilt_joint"})
+    robot.links[robot.joint_index(joint)].joint.type = physics::JointType::Fixed;
   // The reference's gripper class: stiffer finger limits (solreflimit 0.01 1, solimplimit 0.99 ...).
   for (const char* finger : {"l_gripper_finger_link", "r_gripper_finger_link"})
     robot.links[require_link(robot, finger)].joint.limit_softness = {0.01, 1.0, 0.99};

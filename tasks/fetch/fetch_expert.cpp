@@ -131,7 +131,7 @@ class SlideExpert final : public Policy {
           phase_ = Phase::Strike;
           dir_ = dir;
           // Speed the puck needs, as a fraction of the gripper's full speed (one step per 0.04 s).
-          const double distance = std::max(to_goal.norm() - kBehind * 0.0, 0.0);
+          const double distance = to_goal.norm();
           speed_ = std::clamp(kSpeedGain * std::sqrt(2 * kMu * 9.81 * distance) * 0.04 / kStep, 0.05, 1.0);
         }
         return toward(grip, Vector3d(behind.x(), behind.y(), object.z()), 0.0);
@@ -151,10 +151,10 @@ class SlideExpert final : public Policy {
 
  private:
   enum class Phase { Approach, Lower, Strike, Retreat };
-  static constexpr double kBehind = 0.07;
+  static constexpr double kBehind = 0.05;
   static constexpr double kMu = 0.1;
-  static constexpr double kSpeedGain = 1.0;
-  static constexpr int kStrikeSteps = 4;
+  static constexpr double kSpeedGain = 1.4;
+  static constexpr int kStrikeSteps = 8;
   Phase phase_ = Phase::Approach;
   Vector2d dir_ = Vector2d::UnitX();
   double speed_ = 0;

@@ -1,0 +1,19 @@
+# apps: the `goalbench` command line (list, rollout, bench physics).
+# goalbench_cli holds the parsing and the commands, so the tests can run them in-process
+# (run_cli with string streams); the executable is a thin main around it.
+add_library(goalbench_cli
+  cli/cli.cpp
+  cli/list.cpp
+  cli/rollout.cpp
+  cli/actions_csv.cpp
+  cli/bench_physics.cpp)
+target_include_directories(goalbench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(goalbench_cli
+  PUBLIC goalbench_tasks
+  PRIVATE goalbench_reference CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_features(goalbench_cli PUBLIC cxx_std_20)
+
+add_executable(goalbench main.cpp)
+target_link_libraries(goalbench PRIVATE goalbench_cli)
+# Users run ./build/goalbench.
+set_target_properties(goalbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,0 +1,332 @@
+// The goalbench command line, run in-process through run_cli.
+#include "goalbench/cli/cli.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+Result run(std::vector<std::string> args) {
+  args.insert(args.begin(), "goalbench");
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::ostringstream out, err;
+  Result r;
+  r.code = goalbench::cli::run_cli(static_cast<int>(args.size()), argv.data(), out, err);
+  r.out = out.str();
+  r.err = err.str();
+  return r;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::vector<std::string> read_lines(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return lines_of(s.str());
+}
+
+std::size_t count_fields(const std::string& line) {
+  return static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
+}
+
+// A fresh folder per test, removed afterwards.
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = fs::temp_directory_path() / ("goalbench_apps_" + std::string(info->name()) + "_" +
+                                         std::to_string(std::hash<std::string>{}(fs::current_path().string())));
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  fs::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  fs::path path_;
+};
+
+const std::vector<std::string> kFetch = {"FetchReach-v1", "FetchPush-v1", "FetchSlide-v1", "FetchPickAndPlace-v1"};
+
+TEST(Cli, ListPrintsTheFetchIdsOnePerLine) {
+  const Result r = run({"list"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto lines = lines_of(r.out);
+  for (const auto& id : kFetch) EXPECT_NE(std::find(lines.begin(), lines.end(), id), lines.end()) << id;
+  EXPECT_EQ(lines.size(), 4u) << r.out;
+}
+
+TEST(Cli, ListDetailsPrintsTheSpec) {
+  const Result r = run({"list", "--details"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto lines = lines_of(r.out);
+  ASSERT_EQ(lines.size(), 4u) << r.out;
+  bool reach = false;
+  for (const auto& line : lines) {
+    const auto tab = line.find('\t');
+    ASSERT_NE(tab, std::string::npos) << line;
+    if (line.substr(0, tab) == "FetchReach-v1") {
+      reach = true;
+      EXPECT_NE(line.find("10/3/4"), std::string::npos) << line;
+      EXPECT_NE(line.find("50"), std::string::npos) << line;
+      EXPECT_NE(line.find("0.05"), std::string::npos) << line;
+    }
+  }
+  EXPECT_TRUE(reach) << r.out;
+}
+
+TEST(Cli, ScriptedReachRolloutJson) {
+  const Result r = run({"rollout", "--task", "FetchReach-v1", "--policy", "scripted", "--episodes", "3", "--seed", "1", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("task"), "FetchReach-v1");
+  EXPECT_EQ(j.at("backend"), "bullet");
+  EXPECT_EQ(j.at("policy"), "scripted");
+  EXPECT_EQ(j.at("seed"), 1);
+  ASSERT_EQ(j.at("episodes").size(), 3u);
+  for (const auto& e : j.at("episodes")) {
+    EXPECT_EQ(e.at("length"), 50);
+    EXPECT_TRUE(e.at("success").get<bool>());
+    EXPECT_LE(e.at("return").get<double>(), 0.0);
+  }
+  EXPECT_EQ(j.at("success_rate").get<double>(), 1.0);
+}
+
+TEST(Cli, RolloutTextOutput) {
+  const Result r = run({"rollout", "--task", "FetchReach-v1", "--policy", "zero", "--episodes", "2", "--seed", "4"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto lines = lines_of(r.out);
+  ASSERT_EQ(lines.size(), 3u) << r.out;
+  EXPECT_EQ(lines[0].rfind("episode 0: return ", 0), 0u) << lines[0];
+  EXPECT_NE(lines[0].find("length 50, success "), std::string::npos) << lines[0];
+  EXPECT_EQ(lines[2].rfind("success rate ", 0), 0u) << lines[2];
+  EXPECT_NE(lines[2].find("/2)"), std::string::npos) << lines[2];
+}
+
+TEST(Cli, TraceAndReplayReproduceTheRolloutBitForBit) {
+  const TempDir dir;
+  const fs::path trace = dir / "trace.csv", replay = dir / "replay.csv";
+  const Result a = run({"rollout", "--task", "FetchReach-v1", "--policy", "random", "--episodes", "2", "--seed", "7",
+                        "--json", "--trace", trace.string()});
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_FALSE(fs::exists(trace.string() + ".tmp"));
+  const auto rows = read_lines(trace);
+  ASSERT_EQ(rows.size(), 1u + 50u * 2u);
+  EXPECT_EQ(rows[0].rfind("episode,t,a0,a1,a2,a3,o0,", 0), 0u) << rows[0];
+  EXPECT_NE(rows[0].find(",ag0,"), std::string::npos);
+  EXPECT_NE(rows[0].find(",dg2,reward,success"), std::string::npos);
+  for (const auto& row : rows) ASSERT_EQ(count_fields(row), 24u) << row;
+  // Equal text must mean equal numbers: no NaN, which would compare equal as text.
+  for (const auto& row : rows) ASSERT_EQ(row.find("nan"), std::string::npos) << row;
+
+  const Result b = run({"rollout", "--task", "FetchReach-v1", "--actions", trace.string(), "--episodes", "2", "--seed",
+                        "7", "--json", "--trace", replay.string()});
+  ASSERT_EQ(b.code, 0) << b.err;
+  const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  ASSERT_EQ(jb.at("episodes").size(), 2u);
+  for (int e = 0; e < 2; ++e) {
+    EXPECT_EQ(ja["episodes"][e]["return"].get<double>(), jb["episodes"][e]["return"].get<double>());
+    EXPECT_EQ(ja["episodes"][e]["length"], jb["episodes"][e]["length"]);
+    EXPECT_EQ(ja["episodes"][e]["success"], jb["episodes"][e]["success"]);
+  }
+  // 17 significant digits round-trip doubles, so equal text is equal bits.
+  const auto replay_rows = read_lines(replay);
+  ASSERT_EQ(replay_rows.size(), rows.size());
+  EXPECT_EQ(replay_rows[50], rows[50]);    // end of episode 0
+  EXPECT_EQ(replay_rows[100], rows[100]);  // end of episode 1
+  EXPECT_EQ(replay_rows, rows);
+}
+
+TEST(Cli, ScriptedTraceOfPushHasTheObjectColumns) {
+  const TempDir dir;
+  const fs::path trace = dir / "push.csv";
+  const Result r = run({"rollout", "--task", "FetchPush-v1", "--policy", "scripted", "--episodes", "1", "--trace", trace.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rows = read_lines(trace);
+  ASSERT_EQ(rows.size(), 51u);
+  for (const auto& row : rows) ASSERT_EQ(count_fields(row), 2u + 4u + 25u + 3u + 3u + 2u) << row;
+}
+
+TEST(Cli, ReplayWithoutEpisodesTakesThemFromTheFile) {
+  const TempDir dir;
+  const fs::path actions = dir / "actions.csv";
+  std::ofstream(actions) << "t,a0,a1,a2,a3,episode,note\n"
+                            "1,0,0,0.5,0,0,x\n"
+                            "0,1,0,0,0,0,y\n"
+                            "0,0,1,0,0,1,z\n";
+  const Result r = run({"rollout", "--task", "FetchReach-v1", "--actions", actions.string(), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.at("episodes").size(), 2u);
+  EXPECT_EQ(j["episodes"][0]["length"], 2);
+  EXPECT_EQ(j["episodes"][1]["length"], 1);
+}
+
+TEST(Cli, UnknownTaskIsARuntimeErrorNamingIt) {
+  const Result r = run({"rollout", "--task", "FetchNope-v9", "--policy", "random", "--episodes", "1"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err.rfind("goalbench: error: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("FetchNope-v9"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("FetchReach-v1"), std::string::npos) << r.err;  // lists the known ids
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+
+  const Result b = run({"bench", "physics", "--task", "FetchNope-v9", "--steps", "10"});
+  EXPECT_EQ(b.code, 1);
+  EXPECT_NE(b.err.find("FetchNope-v9"), std::string::npos) << b.err;
+}
+
+TEST(Cli, NanInActionsFileNamesFileAndLine) {
+  const TempDir dir;
+  const fs::path actions = dir / "bad.csv";
+  std::ofstream(actions) << "episode,t,a0,a1,a2,a3\n"
+                            "0,0,0.1,0.2,0.3,0.4\n"
+                            "0,1,0.1,nan,0.3,0.4\n";
+  const Result r = run({"rollout", "--task", "FetchReach-v1", "--actions", actions.string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find(actions.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("line 3"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("a1"), std::string::npos) << r.err;
+}
+
+TEST(Cli, MalformedActionsFilesNameFileAndLine) {
+  const TempDir dir;
+  struct Case {
+    const char* text;
+    const char* line;
+  };
+  for (const Case& c : std::initializer_list<Case>{
+           {"episode,t,a0,a1,a2\n0,0,0,0,0\n", "line 1"},                      // 3 actions, the task takes 4
+           {"episode,a0,a1,a2,a3\n0,0,0,0,0\n", "line 1"},                     // no t
+           {"episode,t,a0,a1,a2,a3\n0,0,0,0,0,0\n0,1,0,x,0,0\n", "line 3"},    // not a number
+           {"episode,t,a0,a1,a2,a3\n0,0,0,0,0,0\n\n0,1,0,0,0\n", "line 4"},    // too few fields
+           {"episode,t,a0,a1,a2,a3\n0,0,0,0,0,0\n0,0,1,1,1,1\n", "line 3"},    // repeated t
+           {"episode,t,a0,a1,a2,a3\n0,0.5,0,0,0,0\n", "line 2"},               // t not an integer
+           {"episode,t,a0,a1,a2,a3\n0,0,0,0,inf,0\n", "line 2"},               // not finite
+       }) {
+    const fs::path actions = dir / "bad.csv";
+    std::ofstream(actions) << c.text;
+    const Result r = run({"rollout", "--task", "FetchReach-v1", "--actions", actions.string()});
+    EXPECT_EQ(r.code, 1) << c.text;
+    EXPECT_NE(r.err.find(actions.string()), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.line), std::string::npos) << c.text << "\n" << r.err;
+  }
+  const Result missing = run({"rollout", "--task", "FetchReach-v1", "--actions", (dir / "none.csv").string()});
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.err.find("none.csv"), std::string::npos) << missing.err;
+}
+
+TEST(Cli, FailedRolloutLeavesNoTraceFile) {
+  const TempDir dir;
+  const fs::path actions = dir / "actions.csv", trace = dir / "trace.csv";
+  // Episode 1 is missing: the error comes before any step; a trace must not appear.
+  std::ofstream(actions) << "episode,t,a0,a1,a2,a3\n0,0,0,0,0,0\n";
+  const Result r = run({"rollout", "--task", "FetchReach-v1", "--actions", actions.string(), "--episodes", "2",
+                        "--trace", trace.string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("episode 1"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(trace));
+  EXPECT_FALSE(fs::exists(trace.string() + ".tmp"));
+}
+
+TEST(Cli, UsageErrorsExitWithTwo) {
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+           {},
+           {"frobnicate"},
+           {"rollout", "--policy", "random"},                                   // no --task
+           {"rollout", "--task", "FetchReach-v1"},                              // no policy, no actions
+           {"rollout", "--task", "FetchReach-v1", "--policy", "clever"},
+           {"rollout", "--task", "FetchReach-v1", "--policy", "random", "--episodes", "0"},
+           {"rollout", "--task", "FetchReach-v1", "--policy", "random", "--episodes", "x"},
+           {"rollout", "--task", "FetchReach-v1", "--policy", "random", "--backend", "nope"},
+           {"rollout", "--task", "FetchReach-v1", "--policy", "random", "--actions", "a.csv"},
+           {"bench"},
+           {"bench", "physics", "--steps", "1"},
+           {"bench", "physics", "--reference", "/nonexistent/goalbench"},
+       }) {
+    const Result r = run(args);
+    std::string joined;
+    for (const auto& a : args) joined += a + " ";
+    EXPECT_EQ(r.code, 2) << joined << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("goalbench: error: ", 0), 0u) << joined << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << joined << "\n" << r.err;
+  }
+}
+
+TEST(Cli, HelpForEveryCommandExitsZeroAndListsItsOptions) {
+  struct Case {
+    std::vector<std::string> args;
+    std::vector<std::string> mentions;
+  };
+  for (const Case& c : std::vector<Case>{
+           {{"--help"}, {"list", "rollout", "bench"}},
+           {{"list", "--help"}, {"--details"}},
+           {{"rollout", "--help"},
+            {"--task", "--policy", "--episodes", "--seed", "--backend", "--json", "--trace", "--actions",
+             "--terminate-on-success"}},
+           {{"bench", "--help"}, {"physics"}},
+           {{"bench", "physics", "--help"},
+            {"--task", "--steps", "--backend", "--reference", "--json", "--seed", "best", "interleaved"}},
+       }) {
+    const Result r = run(c.args);
+    EXPECT_EQ(r.code, 0) << c.args[0] << "\n" << r.err;
+    for (const auto& m : c.mentions) EXPECT_NE(r.out.find(m), std::string::npos) << c.args[0] << ": " << m << "\n" << r.out;
+  }
+}
+
+TEST(Cli, BenchPhysicsJson) {
+  const Result r = run({"bench", "physics", "--task", "FetchReach-v1", "--steps", "100", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("benchmark"), "physics");
+  EXPECT_EQ(j.at("steps"), 100);
+  ASSERT_EQ(j.at("tasks").size(), 1u);
+  const auto& t = j["tasks"][0];
+  EXPECT_EQ(t.at("task"), "FetchReach-v1");
+  EXPECT_EQ(t.at("backend"), "bullet");
+  EXPECT_GT(t.at("env_steps_per_s").get<double>(), 0.0);
+  ASSERT_TRUE(t.contains("reference_env_steps_per_s"));
+  ASSERT_TRUE(t.contains("ratio"));
+  if (!t["reference_env_steps_per_s"].is_null()) {
+    EXPECT_GT(t["reference_env_steps_per_s"].get<double>(), 0.0);
+    EXPECT_GT(t["ratio"].get<double>(), 0.0);
+  } else {
+    EXPECT_TRUE(t["ratio"].is_null());
+  }
+}
+
+TEST(Cli, BenchPhysicsTable) {
+  const Result r = run({"bench", "physics", "--task", "FetchReach-v1", "--steps", "20"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("goalbench steps/s"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("mujoco-ref steps/s"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ratio"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("FetchReach-v1"), std::string::npos) << r.out;
+}
+
+}  // namespace
