@@ -16,3 +16,9 @@ target_compile_definitions(goalbench_reference
 
 # ---- Microbenchmarks (Google Benchmark, GOALBENCH_BENCH) ------------------------------------
 # Reserved for the lead; add the benchmark targets below this line.
+if(GOALBENCH_BENCH)
+  find_package(benchmark REQUIRED)
+  # Env steps of our tasks beside MuJoCo stepping the reference MJCF, in one binary and one run.
+  add_executable(goalbench_microbench physics_step_bench.cpp)
+  target_link_libraries(goalbench_microbench PRIVATE goalbench_tasks goalbench_reference benchmark::benchmark)
+endif()
