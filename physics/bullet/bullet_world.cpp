@@ -20,7 +20,6 @@
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 #include <BulletCollision/CollisionShapes/btCylinderShape.h>
 #include <BulletCollision/CollisionShapes/btSphereShape.h>
-#include <BulletCollision/CollisionShapes/btStaticPlaneShape.h>
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
@@ -61,6 +60,13 @@ btScalar larger_rolling(const btCollisionObject* a, const btCollisionObject* b) 
 btScalar larger_spinning(const btCollisionObject* a, const btCollisionObject* b) {
   return std::max(a->getSpinningFriction(), b->getSpinningFriction());
 }
+
+// Revolute joints whose armature is large enough to carry their damping explicitly (c dt / a <= 0.2).
+bool folds_armature(const Joint& j, double dt) {
+  return j.type == JointType::Revolute && j.armature > 0 && j.damping * dt <= 0.2 * j.armature;
+}
+
+Vec3 l_joint_frame_axis(const Joint& j) { return j.origin.orientation * j.axis.normalized(); }
 
 // Mass properties gathered in one frame, then put in their principal frame (Bullet wants a
 // diagonal inertia in the body's own frame).
@@ -115,6 +121,7 @@ struct Gathered {
         material.torsional_friction = std::max(material.torsional_friction, m.torsional_friction);
         material.rolling_friction = std::max(material.rolling_friction, m.rolling_friction);
         material.restitution = std::max(material.restitution, m.restitution);
+        material.contact_dims = std::max(material.contact_dims, m.contact_dims);
       }
     }
   }
@@ -185,6 +192,11 @@ class BulletWorld final : public World {
   std::vector<BodyData> bodies_;
   std::vector<SoftWeldConstraint*> welds_;
   std::vector<bullet::StepStartRows*> step_start_rows_;
+  struct ExplicitDamping {
+    int articulation, link;  // Bullet link
+    double damping;
+  };
+  std::vector<ExplicitDamping> explicit_damping_;
   std::vector<double> controls_;
   std::vector<Pose> weld_targets_;
   double time_ = 0;
@@ -242,6 +254,9 @@ BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
   info.m_numIterations = scene_.solver_iterations;
   info.m_timeStep = scene_.timestep;
   info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
+  // Our rows start from their last impulses (within one step() call: drop_contact_caches() clears
+  // them), so few iterations converge.
+  info.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
   // MuJoCo's friction is soft: regularised by (1 - d) / d of the contact impedance d, so a body
   // pressed hard on a surface still creeps where a force pulls it (the gripper settling on the table).
   info.m_frictionCFM = (1.0 - scene_.contact_impedance) / scene_.contact_impedance;
@@ -297,7 +312,11 @@ btCollisionShape* BulletWorld::make_shape(const Shape& s, const std::string& own
     case ShapeType::Cylinder:
       shape = std::make_unique<btCylinderShapeZ>(btVector3(s.size.x(), s.size.x(), s.size.y()));
       break;
-    case ShapeType::Plane: shape = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0); break;
+    case ShapeType::Plane:
+      // A slab 1 km wide below the plane instead of Bullet's infinite plane, whose unbounded box
+      // would pair it with every collider in the broad phase.
+      shape = std::make_unique<btBoxShape>(btVector3(500, 500, 0.5));
+      break;
     case ShapeType::Ellipsoid: {
       // A hull of a latitude-longitude sampling of the ellipsoid.
       auto hull = std::make_unique<btConvexHullShape>();
@@ -334,22 +353,28 @@ btCollisionShape* BulletWorld::make_shape(const Shape& s, const std::string& own
 btCollisionShape* BulletWorld::make_owner_shape(const Gathered& g, const Pose& principal, const std::string& owner) {
   if (g.shapes.empty()) return nullptr;
   const Pose to_bullet = principal.inverse();
-  if (g.shapes.size() == 1) {
+  if (g.shapes.size() == 1 && g.shapes[0].first->type != ShapeType::Plane) {
     const Pose local = to_bullet * g.shapes[0].second;
     if (local.position.norm() < 1e-12 && local.orientation.angularDistance(Quat::Identity()) < 1e-12)
       return make_shape(*g.shapes[0].first, owner);
   }
   auto compound = std::make_unique<btCompoundShape>(false, static_cast<int>(g.shapes.size()));
-  for (const auto& [shape, pose] : g.shapes) compound->addChildShape(bt(to_bullet * pose), make_shape(*shape, owner));
+  for (const auto& [shape, pose] : g.shapes) {
+    Pose local = to_bullet * pose;
+    if (shape->type == ShapeType::Plane) local = local * Pose{Vec3(0, 0, -0.5), Quat::Identity()};
+    compound->addChildShape(bt(local), make_shape(*shape, owner));
+  }
   compound->setMargin(kMargin);
   shapes_.push_back(std::move(compound));
   return shapes_.back().get();
 }
 
 void BulletWorld::configure_object(btCollisionObject* o, const Material& m, FrameRef ref) {
+  // Torsional and rolling friction act only with the contact dimensions that carry them; with the
+  // max-combine, a contact gets them when either side has them (MuJoCo takes the larger condim).
   o->setFriction(m.sliding_friction);
-  o->setRollingFriction(m.rolling_friction);
-  o->setSpinningFriction(m.torsional_friction);
+  o->setSpinningFriction(m.contact_dims >= 4 ? m.torsional_friction : 0.0);
+  o->setRollingFriction(m.contact_dims >= 6 ? m.rolling_friction : 0.0);
   o->setRestitution(m.restitution);
   o->setActivationState(DISABLE_DEACTIVATION);
   o->setUserIndex((ref.kind == FrameRef::Kind::Body ? (1 << 20) : 0) + ref.owner);
@@ -380,6 +405,16 @@ void BulletWorld::build_articulation(int index) {
     Gathered& g = gathered[a.owner[i] + 1];
     g.mass.add(desc.links[i].inertial, a.in_owner[i]);
     g.add_shapes(desc.links[i].collision, a.in_owner[i]);
+  }
+  // A revolute joint's armature becomes inertia about its axis, on its link: the joint's own
+  // inertia gains exactly a (as in MuJoCo); ancestors whose axes are not parallel see some of it too.
+  // That keeps such joints out of the solver: with a >= dt c / 0.2 their damping is applied
+  // explicitly and stays stable.
+  for (std::size_t i = 1; i < n; ++i) {
+    const Joint& j = desc.links[i].joint;
+    if (!folds_armature(j, scene_.timestep)) continue;
+    const Vec3 axis = a.in_owner[i].orientation * (l_joint_frame_axis(j));
+    gathered[a.owner[i] + 1].mass.inertia += j.armature * axis * axis.transpose();
   }
 
   a.principal.resize(num_links + 1);
@@ -453,7 +488,12 @@ void BulletWorld::build_articulation(int index) {
   std::vector<JointDrivesConstraint::Joint> driven;
   for (int b = 1; b <= num_links; ++b) {
     const Joint& j = desc.links[a.moving[b - 1]].joint;
-    if (j.damping > 0 || j.armature > 0 || j.limits) driven.push_back({b - 1, j.damping, j.armature, j.limits, j.limit_softness});
+    if (folds_armature(j, scene_.timestep)) {
+      if (j.damping > 0) explicit_damping_.push_back({index, b - 1, j.damping});
+      if (j.limits) driven.push_back({b - 1, 0.0, 0.0, j.limits, j.limit_softness});
+    } else if (j.damping > 0 || j.armature > 0 || j.limits) {
+      driven.push_back({b - 1, j.damping, j.armature, j.limits, j.limit_softness});
+    }
     a.body->setJointPos(b - 1, j.initial_position);
   }
   if (!driven.empty()) {
@@ -518,6 +558,10 @@ void BulletWorld::update_kinematics(int articulation) {
 }
 
 void BulletWorld::drop_contact_caches() {
+  // Warm-start impulses of our rows are contact-cache-like state too.
+  for (auto& a : articulations_)
+    for (auto& c : a.constraints)
+      for (int r = 0; r < c->getNumRows(); ++r) c->internalSetAppliedImpulse(r, 0);
   btOverlappingPairCache* cache = world_->getPairCache();
   btBroadphasePairArray& pairs = cache->getOverlappingPairArray();
   while (pairs.size() > 0) {
@@ -536,6 +580,10 @@ void BulletWorld::step(int n) {
       double force = servo.kp * (controls_[s] - body->getJointPos(link)) - servo.kv * body->getJointVel(link);
       if (servo.force_range) force = std::clamp(force, (*servo.force_range)[0], (*servo.force_range)[1]);
       body->addJointTorque(link, force);
+    }
+    for (const ExplicitDamping& d : explicit_damping_) {
+      btMultiBody* body = articulations_[d.articulation].body.get();
+      body->addJointTorque(d.link, -d.damping * body->getJointVel(d.link));
     }
     for (bullet::StepStartRows* rows : step_start_rows_) rows->capture_start_velocities();
     world_->stepSimulation(scene_.timestep, 0, scene_.timestep);

@@ -65,6 +65,8 @@ void validate_shapes(const std::vector<Shape>& shapes, const std::string& owner,
                                                                                                                      : 3;
     if (!s.size.head(used).allFinite() || (s.size.head(used).array() <= 0.0).any())
       fail(where, "sizes must be positive");
+    if (s.material.contact_dims != 3 && s.material.contact_dims != 4 && s.material.contact_dims != 6)
+      fail(where, "contact_dims must be 3, 4 or 6 (MuJoCo's condim; 1 is not supported)");
     if (s.type == ShapeType::Mesh && (!s.mesh || s.mesh->vertices.empty()))
       fail(where, "mesh has no vertices");
     if (s.type == ShapeType::Plane && !allow_plane)

@@ -126,7 +126,7 @@ physics::Scene FetchEnv::build_scene() const {
   // Friction creep as slow as lets the pressed gripper settle where the reference's does (the
   // reference's robot geoms have solimp 0.99; Bullet's friction rows weigh the regulariser differently).
   scene.contact_impedance = 0.999;
-  scene.solver_iterations = 50;  // fewer leave the stiff finger servo against its limit unconverged
+  scene.solver_iterations = 10;  // Bullet's default: enough with warm starting (the tests hold it)
 
   physics::Articulation robot = fetch_robot();
   robot.name = "robot0";
@@ -137,8 +137,12 @@ physics::Scene FetchEnv::build_scene() const {
   for (const char* joint : {"torso_lift_joint", "head_pan_joint", "head_tilt_joint"})
     robot.links[robot.joint_index(joint)].joint.type = physics::JointType::Fixed;
   // The reference's gripper class: stiffer finger limits (solreflimit 0.01 1, solimplimit 0.99 ...).
-  for (const char* finger : {"l_gripper_finger_link", "r_gripper_finger_link"})
-    robot.links[require_link(robot, finger)].joint.limit_softness = {0.01, 1.0, 0.99};
+  // Its finger pads also have condim 4: torsional friction.
+  for (const char* finger : {"l_gripper_finger_link", "r_gripper_finger_link"}) {
+    physics::Link& link = robot.links[require_link(robot, finger)];
+    link.joint.limit_softness = {0.01, 1.0, 0.99};
+    for (physics::Shape& shape : link.collision) shape.material.contact_dims = 4;
+  }
   scene.articulations.push_back(robot);
 
   const physics::Material plain;  // MuJoCo's default friction (1, 0.005, 0.0001)

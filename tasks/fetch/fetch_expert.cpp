@@ -107,40 +107,45 @@ class PickAndPlaceExpert final : public Policy {
   int closing_ = 0;
 };
 
-// Lines up behind the puck and strikes it once, at the speed that friction brings to rest at the
-// goal: v = sqrt(2 mu g d).
+// Lines up behind the puck and strikes it once, at the speed that friction brings to rest on the
+// goal: v = sqrt(2 mu g d). The arm reaches only ~0.2 m past the puck's start, so pushing it all
+// the way is not an option; a strike at full speed sends the puck ~0.4 m, nearer goals are reachable.
 class SlideExpert final : public Policy {
  public:
   void reset(std::uint64_t) override {
     phase_ = Phase::Approach;
-    strike_ = 0;
+    strike_steps_ = 0;
   }
 
   Vector act(const Observation& o) override {
     const Vector3d grip = grip_of(o), object = object_of(o);
-    const Vector2d to_goal = o.desired_goal.head<2>() - object.head<2>();
-    const Vector2d dir = phase_ == Phase::Approach || phase_ == Phase::Lower ? to_goal.normalized() : dir_;
-    const Vector2d behind = object.head<2>() - dir * kBehind;
+    if (phase_ == Phase::Approach || phase_ == Phase::Lower) {
+      const Vector2d to_goal = o.desired_goal.head<2>() - object.head<2>();
+      dir_ = to_goal.normalized();
+      // The puck leaves at about kKick times the commanded speed (measured on this model).
+      action_ = std::clamp(std::sqrt(2 * kDeceleration * to_goal.norm()) / kKick, 0.05, 1.0);
+    }
+    const Vector2d behind = object.head<2>() - dir_ * kBehind;
+    const double off_line = (grip.head<2>() - behind).norm();
     switch (phase_) {
       case Phase::Approach:
-        if ((grip.head<2>() - behind).norm() < 0.008) phase_ = Phase::Lower;
+        if (off_line < 0.006) phase_ = Phase::Lower;
         return toward(grip, Vector3d(behind.x(), behind.y(), object.z() + 0.05), 0.0);
       case Phase::Lower:
-        if ((grip.head<2>() - behind).norm() > 0.02) phase_ = Phase::Approach;
-        if (grip.z() - object.z() < 0.008) {
-          phase_ = Phase::Strike;
-          dir_ = dir;
-          // Speed the puck needs, as a fraction of the gripper's full speed (one step per 0.04 s).
-          const double distance = to_goal.norm();
-          speed_ = std::clamp(kSpeedGain * std::sqrt(2 * kMu * 9.81 * distance) * 0.04 / kStep, 0.05, 1.0);
-        }
+        if (off_line > 0.02) phase_ = Phase::Approach;
+        if (grip.z() - object.z() < 0.006) phase_ = Phase::Strike;
         return toward(grip, Vector3d(behind.x(), behind.y(), object.z()), 0.0);
       case Phase::Strike: {
-        ++strike_;
-        // Hold the line and the height while moving at the chosen speed; stop past the puck's start.
+        // Once the puck is off, stop: it should carry only the strike's speed.
+        const Vector2d object_velocity = (o.observation.segment<2>(14) + o.observation.segment<2>(20)) / kControlDt;
+        if (++strike_steps_ > kStrikeSteps || object_velocity.norm() > 0.05) {
+          phase_ = Phase::Retreat;
+          Vector back = toward(grip, Vector3d(grip.x(), grip.y(), object.z() + 0.1), 0.0);
+          back.head<2>() = -dir_ * action_;
+          return back;
+        }
         Vector a = toward(grip, Vector3d(grip.x(), grip.y(), object.z()), 0.0);
-        a.head<2>() = dir_ * speed_;
-        if (strike_ > kStrikeSteps) phase_ = Phase::Retreat;
+        a.head<2>() = dir_ * action_;
         return a;
       }
       case Phase::Retreat:
@@ -152,13 +157,14 @@ class SlideExpert final : public Policy {
  private:
   enum class Phase { Approach, Lower, Strike, Retreat };
   static constexpr double kBehind = 0.05;
-  static constexpr double kMu = 0.1;
-  static constexpr double kSpeedGain = 1.4;
-  static constexpr int kStrikeSteps = 8;
+  static constexpr double kDeceleration = 1.0;  // m/s^2: friction 0.1 on the puck, as measured
+  static constexpr double kKick = 0.9;          // puck speed (m/s) per unit of strike action
+  static constexpr int kStrikeSteps = 6;
+  static constexpr double kControlDt = 0.04;  // observed velocities are per control step
   Phase phase_ = Phase::Approach;
   Vector2d dir_ = Vector2d::UnitX();
-  double speed_ = 0;
-  int strike_ = 0;
+  double action_ = 0;
+  int strike_steps_ = 0;
 };
 
 }  // namespace

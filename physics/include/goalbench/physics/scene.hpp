@@ -33,12 +33,14 @@ struct Pose {
 };
 
 // Surface properties of a collision shape. Friction follows MuJoCo's triple: sliding, torsional
-// (spinning) and rolling. Two shapes in contact combine by taking the larger of each (MuJoCo's rule).
+// (spinning) and rolling, and its condim: 3 = sliding only, 4 = and torsional, 6 = and rolling.
+// Two shapes in contact combine by taking the larger of each (MuJoCo's rule).
 struct Material {
   double sliding_friction = 1.0;
   double torsional_friction = 0.005;
   double rolling_friction = 0.0001;
   double restitution = 0.0;
+  int contact_dims = 3;
 };
 
 // A triangle mesh, shared between shapes. Collision uses its convex hull (as MuJoCo does).
