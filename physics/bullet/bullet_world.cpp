@@ -250,6 +250,7 @@ BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
   world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
                                                       configuration_.get());
   world_->setGravity(bt(scene_.gravity));
+  world_->setForceUpdateAllAabbs(false);  // static bodies never move: no box updates for them
   btContactSolverInfo& info = world_->getSolverInfo();
   info.m_numIterations = scene_.solver_iterations;
   info.m_timeStep = scene_.timestep;
