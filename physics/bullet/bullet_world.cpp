@@ -66,7 +66,6 @@ bool folds_armature(const Joint& j, double dt) {
   return j.type == JointType::Revolute && j.armature > 0 && j.damping * dt <= 0.2 * j.armature;
 }
 
-Vec3 l_joint_frame_axis(const Joint& j) { return j.origin.orientation * j.axis.normalized(); }
 
 // Mass properties gathered in one frame, then put in their principal frame (Bullet wants a
 // diagonal inertia in the body's own frame).
@@ -414,7 +413,7 @@ void BulletWorld::build_articulation(int index) {
   for (std::size_t i = 1; i < n; ++i) {
     const Joint& j = desc.links[i].joint;
     if (!folds_armature(j, scene_.timestep)) continue;
-    const Vec3 axis = a.in_owner[i].orientation * (l_joint_frame_axis(j));
+    const Vec3 axis = j.axis.normalized();  // in the link's own frame, which a moving link owns
     gathered[a.owner[i] + 1].mass.inertia += j.armature * axis * axis.transpose();
   }
 

@@ -161,6 +161,48 @@ TEST(Physics, PendulumSwingsWithTheSmallAnglePeriod) {
   EXPECT_NEAR((link.position - Vec3(0, 0, 2)).norm(), 0.0, 1e-9);
 }
 
+TEST(Physics, ArmatureSlowsTheSwingAsRotorInertia) {
+  // The same pendulum with armature a: T = 2 pi sqrt((I + a) / (m g l)), a added in joint space.
+  Scene s;
+  Articulation a;
+  a.name = "pendulum";
+  a.links.push_back(root_link());
+  Link bob;
+  bob.name = "bob";
+  bob.parent = 0;
+  bob.joint.type = JointType::Revolute;
+  bob.joint.name = "hinge";
+  bob.joint.axis = Vec3::UnitY();
+  bob.joint.armature = 0.25;
+  bob.joint.origin.orientation = Quat(Eigen::AngleAxisd(0.3, Vec3::UnitZ()));  // axis not along a parent axis
+  bob.inertial.mass = 1.0;
+  bob.inertial.com = Vec3(0, 0, -0.5);
+  bob.inertial.inertia = Mat3::Identity() * 1e-4;
+  Shape ball;
+  ball.type = ShapeType::Sphere;
+  ball.size = Vec3::Constant(0.01);
+  ball.local.position = bob.inertial.com;
+  bob.collision.push_back(ball);
+  a.links.push_back(bob);
+  a.base_pose.position = Vec3(0, 0, 2);
+  s.articulations.push_back(a);
+  s.timestep = 0.001;
+  auto world = make_world(s);
+  world->set_joint_state(0, 1, 0.05, 0);
+  const double expected = 2 * M_PI * std::sqrt((0.25 + 1e-4 + 0.25) / (9.81 * 0.5));
+  double previous = world->joint_position(0, 1), last_up = -1, period = -1;
+  for (int i = 0; i < 6000 && period < 0; ++i) {
+    world->step(1);
+    const double q = world->joint_position(0, 1);
+    if (previous < 0 && q >= 0) {
+      if (last_up >= 0) period = world->time() - last_up;
+      last_up = world->time();
+    }
+    previous = q;
+  }
+  EXPECT_NEAR(period, expected, 0.01);
+}
+
 TEST(Physics, FramePosesFollowJointAngles) {
   auto world = make_world(drop_scene());
   world->set_joint_state(0, 1, M_PI / 2, 0);  // shoulder about +y: x goes to -z
