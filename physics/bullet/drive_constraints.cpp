@@ -2,6 +2,7 @@
 
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace goalbench::physics::bullet {
@@ -72,8 +73,45 @@ SoftWeldConstraint::SoftWeldConstraint(btMultiBody* body, int link, const btVect
     : StepStartRows(body, link, 6, MULTIBODY_CONSTRAINT_FIXED),
       pivot_in_link_(pivot_in_link),
       frame_in_link_(frame_in_link),
+      jacobians_(6 * (6 + body->getNumDofs()), 0.0),
       softness_(softness) {
   m_data.resize(6);
+}
+
+void SoftWeldConstraint::fill_jacobians(const btVector3& pivot) {
+  const int width = 6 + m_bodyA->getNumDofs();
+  std::fill(jacobians_.begin(), jacobians_.end(), 0.0);
+  // Base columns: angular then linear, as Bullet lays them out.
+  const btVector3 base = m_bodyA->getBasePos();
+  for (int axis = 0; axis < 3; ++axis) {
+    btVector3 unit(0, 0, 0);
+    unit[axis] = 1;
+    const btVector3 lever = (pivot - base).cross(unit);  // linear row along `unit`: (p - b) x n
+    for (int k = 0; k < 3; ++k) {
+      jacobians_[axis * width + k] = lever[k];
+      jacobians_[axis * width + 3 + k] = unit[k];
+      jacobians_[(3 + axis) * width + k] = unit[k];
+    }
+  }
+  for (int link = m_linkA; link >= 0; link = m_bodyA->getLink(link).m_parent) {
+    const btMultibodyLink& l = m_bodyA->getLink(link);
+    const btMatrix3x3& rotation = l.m_cachedWorldTransform.getBasis();
+    const int column = 6 + l.m_dofOffset;
+    btVector3 angular(0, 0, 0), linear;
+    if (l.m_jointType == btMultibodyLink::eRevolute) {
+      angular = rotation * l.m_axes[0].m_topVec;
+      const btVector3 joint_point = l.m_cachedWorldTransform.getOrigin() - rotation * l.m_dVector;
+      linear = angular.cross(pivot - joint_point);
+    } else if (l.m_jointType == btMultibodyLink::ePrismatic) {
+      linear = rotation * l.m_axes[0].m_bottomVec;
+    } else {
+      continue;  // fixed links carry no dof
+    }
+    for (int axis = 0; axis < 3; ++axis) {
+      jacobians_[axis * width + column] = linear[axis];
+      jacobians_[(3 + axis) * width + column] = angular[axis];
+    }
+  }
 }
 
 void SoftWeldConstraint::createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
@@ -89,16 +127,17 @@ void SoftWeldConstraint::createConstraintRows(btMultiBodyConstraintArray& rows, 
   const btVector3 zero(0, 0, 0);
   const int first = rows.size();
   double free_velocity[6], inverse_inertia[6];
+  fill_jacobians(pivot);
+  const int width = 6 + m_bodyA->getNumDofs();
   for (int i = 0; i < 6; ++i) {
     btMultiBodySolverConstraint& row = rows.expandNonInitializing();
     init_row(row, this, i, data);
     btVector3 axis(0, 0, 0);
     axis[i % 3] = 1;
-    free_velocity[i] =
-        i >= 3 ? fillMultiBodyConstraint(row, data, nullptr, nullptr, axis, zero, pivot, pivot, 0, info, -kUnbounded,
-                                         kUnbounded, true)
-               : fillMultiBodyConstraint(row, data, nullptr, nullptr, zero, axis, pivot, pivot, 0, info, -kUnbounded,
-                                         kUnbounded);
+    free_velocity[i] = i >= 3 ? fillMultiBodyConstraint(row, data, &jacobians_[i * width], nullptr, axis, zero, pivot,
+                                                         pivot, 0, info, -kUnbounded, kUnbounded, true)
+                              : fillMultiBodyConstraint(row, data, &jacobians_[i * width], nullptr, zero, axis, pivot,
+                                                         pivot, 0, info, -kUnbounded, kUnbounded);
     // Bullet stores 0 for a row the link cannot move along (a singular pose).
     inverse_inertia[i] = row.m_jacDiagABInv > 0 ? 1.0 / row.m_jacDiagABInv : 0.0;
   }

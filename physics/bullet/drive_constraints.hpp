@@ -52,8 +52,13 @@ class SoftWeldConstraint final : public StepStartRows {
                             const btContactSolverInfo& info) override;
 
  private:
+  // The six rows' Jacobians at `pivot`, computed in one walk down the tree (Bullet would walk it
+  // once per row).
+  void fill_jacobians(const btVector3& pivot);
+
   btVector3 pivot_in_link_;
   btQuaternion frame_in_link_;
+  std::vector<btScalar> jacobians_;  // 6 rows of 6 + dofs
   btVector3 target_position_{0, 0, 0};
   btQuaternion target_orientation_{0, 0, 0, 1};
   Softness softness_;
