@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace goalbench::tasks::fetch {
@@ -110,6 +111,25 @@ class PickAndPlaceExpert final : public Policy {
 // Lines up behind the puck and strikes it once, at the speed that friction brings to rest on the
 // goal: v = sqrt(2 mu g d). The arm reaches only ~0.2 m past the puck's start, so pushing it all
 // the way is not an option; a strike at full speed sends the puck ~0.4 m, nearer goals are reachable.
+// The fingers' flat front faces world +x (the gripper's yaw is not controlled), so a strike at an
+// angle sends the puck nearer to +x than it was aimed: the aim comes from a table of strike angle
+// against the puck's resulting heading, measured on this model (degrees from +x).
+double strike_angle(double heading_degrees) {
+  static constexpr std::array<std::array<double, 2>, 21> kHeadingToStrike = {{
+      {-68.1, -60}, {-60.3, -55}, {-51.3, -50}, {-43.8, -45}, {-34.5, -40}, {-27.7, -35}, {-18.8, -30},
+      {-11.3, -25}, {-6.3, -20},  {-2.0, -10},  {1.5, 5},     {5.7, 15},    {7.5, 20},    {14.7, 25},
+      {20.3, 30},   {25.5, 35},   {35.6, 40},   {44.1, 45},   {49.0, 50},   {58.3, 55},   {64.6, 60}}};
+  if (heading_degrees <= kHeadingToStrike.front()[0]) return kHeadingToStrike.front()[1];
+  for (std::size_t i = 1; i < kHeadingToStrike.size(); ++i) {
+    const auto& [h1, s1] = kHeadingToStrike[i];
+    if (heading_degrees <= h1) {
+      const auto& [h0, s0] = kHeadingToStrike[i - 1];
+      return s0 + (s1 - s0) * (heading_degrees - h0) / (h1 - h0);
+    }
+  }
+  return kHeadingToStrike.back()[1];
+}
+
 class SlideExpert final : public Policy {
  public:
   void reset(std::uint64_t) override {
@@ -121,7 +141,9 @@ class SlideExpert final : public Policy {
     const Vector3d grip = grip_of(o), object = object_of(o);
     if (phase_ == Phase::Approach || phase_ == Phase::Lower) {
       const Vector2d to_goal = o.desired_goal.head<2>() - object.head<2>();
-      dir_ = to_goal.normalized();
+      const double heading = std::atan2(to_goal.y(), to_goal.x()) * 180 / M_PI;
+      const double aim = strike_angle(heading) * M_PI / 180;
+      dir_ = Vector2d(std::cos(aim), std::sin(aim));
       // The puck leaves at about kKick times the commanded speed (measured on this model).
       action_ = std::clamp(std::sqrt(2 * kDeceleration * to_goal.norm()) / kKick, 0.05, 1.0);
     }

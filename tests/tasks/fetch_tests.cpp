@@ -33,9 +33,7 @@ double expert_success_rate(const std::string& id, int episodes) {
 TEST(FetchExperts, ReachSucceeds) { EXPECT_GE(expert_success_rate("FetchReach-v1", 100), 0.99); }
 TEST(FetchExperts, PushSucceeds) { EXPECT_GE(expert_success_rate("FetchPush-v1", 100), 0.90); }
 TEST(FetchExperts, PickAndPlaceSucceeds) { EXPECT_GE(expert_success_rate("FetchPickAndPlace-v1", 100), 0.90); }
-// The issue asks 0.30 of the Slide expert; the one-strike expert reaches 0.22 so far. This guards
-// what it does reach until a better strike closes the gap.
-TEST(FetchExperts, SlideSucceeds) { EXPECT_GE(expert_success_rate("FetchSlide-v1", 100), 0.20); }
+TEST(FetchExperts, SlideSucceeds) { EXPECT_GE(expert_success_rate("FetchSlide-v1", 100), 0.30); }
 
 TEST(Fetch, ObservationLayoutIsTheReferenceOne) {
   auto env = make_env("FetchPush-v1");
