@@ -257,9 +257,11 @@ BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
   // Our rows start from their last impulses (within one step() call: drop_contact_caches() clears
   // them), so few iterations converge.
   info.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
-  // MuJoCo's friction is soft: regularised by (1 - d) / d of the contact impedance d, so a body
-  // pressed hard on a surface still creeps where a force pulls it (the gripper settling on the table).
-  info.m_frictionCFM = (1.0 - scene_.contact_impedance) / scene_.contact_impedance;
+  // MuJoCo's contacts are soft: regularised by (1 - d) / d of the contact impedance d, so a body
+  // pressed hard on a surface sinks a little and still creeps where a force pulls it (the gripper
+  // settling on the table).
+  info.m_globalCfm = (1.0 - scene_.contact_impedance) / scene_.contact_impedance;
+  info.m_frictionCFM = info.m_globalCfm;
 
   for (std::size_t i = 0; i < scene_.articulations.size(); ++i) build_articulation(static_cast<int>(i));
   for (std::size_t i = 0; i < scene_.bodies.size(); ++i) build_body(static_cast<int>(i));

@@ -105,16 +105,14 @@ class FetchParity : public ::testing::TestWithParam<std::string> {
   }
 };
 
-// Our settled gripper starts where the reference's does (tasks.md §3.6): within 5 mm in free
-// space (Reach, PickAndPlace). Push and Slide press the gripper into the table, where the result
-// depends on the contact model (MuJoCo's soft contact lets the fingers sink ~5 mm and slide on): within 1.5 cm.
+// Our settled gripper starts where the reference's does (tasks.md §3.6): within 5 mm, also for
+// Push and Slide, where it is pressed into the table and the contact's softness decides.
 TEST_P(FetchParity, InitialGripperPositionMatchesTheReference) {
   auto env = make_env(GetParam());
   reference::FetchReference ref({GetParam(), kReference});
   const auto& fetch = dynamic_cast<const fetch::FetchEnv&>(*env);
   const double error = (fetch.initial_gripper_position() - ref.initial_gripper_xpos()).norm();
-  const bool pressed_on_table = GetParam() == "FetchPush-v1" || GetParam() == "FetchSlide-v1";
-  EXPECT_LT(error, pressed_on_table ? 0.015 : 0.005)
+  EXPECT_LT(error, 0.005)
       << "ours " << fetch.initial_gripper_position().transpose() << " reference "
       << ref.initial_gripper_xpos().transpose();
 }
