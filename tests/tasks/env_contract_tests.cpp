@@ -11,9 +11,16 @@
 namespace goalbench::tasks {
 namespace {
 
-class EnvContract : public ::testing::TestWithParam<std::string> {
+// Parameters: task id and physics backend; every task is held to the contract on every backend.
+class EnvContract : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {
  protected:
-  void SetUp() override { env = make_env(GetParam()); }
+  void SetUp() override { env = make(); }
+  std::unique_ptr<Env> make() const {
+    EnvOptions options;
+    options.backend = std::get<1>(GetParam());
+    return make_env(task(), options);
+  }
+  const std::string& task() const { return std::get<0>(GetParam()); }
   std::unique_ptr<Env> env;
 };
 
@@ -67,7 +74,7 @@ TEST_P(EnvContract, RewardAndSuccessFollowTheDistanceAndThreshold) {
 }
 
 TEST_P(EnvContract, SameSeedSameTrajectoryBitForBit) {
-  auto other = make_env(GetParam());
+  auto other = make();
   const Observation a0 = env->reset(42), b0 = other->reset(42);
   ASSERT_EQ(a0.observation, b0.observation);
   ASSERT_EQ(a0.desired_goal, b0.desired_goal);
@@ -146,7 +153,7 @@ TEST_P(EnvContract, BadActionsAreRefusedClearly) {
     FAIL() << "accepted a wrong-size action";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find(std::to_string(n + 1)), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find(GetParam()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(task()), std::string::npos) << e.what();
   }
   Vector nan = Vector::Zero(n);
   nan[n - 1] = std::numeric_limits<double>::quiet_NaN();
@@ -158,15 +165,16 @@ TEST_P(EnvContract, BadActionsAreRefusedClearly) {
   }
   EXPECT_EQ(env->elapsed_steps(), 0);  // nothing was stepped
   // Out-of-range actions are clipped: 5 behaves as 1.
-  auto other = make_env(GetParam());
+  auto other = make();
   other->reset(7);
   const Vector big = Vector::Constant(n, 5.0), one = Vector::Ones(n);
   EXPECT_EQ(env->step(big).observation.observation, other->step(one).observation.observation);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllTasks, EnvContract, ::testing::ValuesIn(task_ids()),
+INSTANTIATE_TEST_SUITE_P(AllTasks, EnvContract,
+                         ::testing::Combine(::testing::ValuesIn(task_ids()), ::testing::ValuesIn(physics::backend_names())),
                          [](const auto& info) {
-                           std::string name = info.param;
+                           std::string name = std::get<0>(info.param) + "_" + std::get<1>(info.param);
                            for (char& c : name)
                              if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                            return name;

@@ -13,8 +13,10 @@ namespace {
 
 const std::filesystem::path kReference = GOALBENCH_TEST_REFERENCE_DIR;
 
-double expert_success_rate(const std::string& id, int episodes) {
-  auto env = make_env(id);
+double expert_success_rate(const std::string& id, int episodes, const std::string& backend = "bullet") {
+  EnvOptions options;
+  options.backend = backend;
+  auto env = make_env(id, options);
   auto expert = make_scripted_policy(id);
   int successes = 0;
   for (int e = 0; e < episodes; ++e) {
@@ -30,10 +32,34 @@ double expert_success_rate(const std::string& id, int episodes) {
   return static_cast<double>(successes) / episodes;
 }
 
-TEST(FetchExperts, ReachSucceeds) { EXPECT_GE(expert_success_rate("FetchReach-v1", 100), 0.99); }
-TEST(FetchExperts, PushSucceeds) { EXPECT_GE(expert_success_rate("FetchPush-v1", 100), 0.90); }
-TEST(FetchExperts, PickAndPlaceSucceeds) { EXPECT_GE(expert_success_rate("FetchPickAndPlace-v1", 100), 0.90); }
-TEST(FetchExperts, SlideSucceeds) { EXPECT_GE(expert_success_rate("FetchSlide-v1", 100), 0.30); }
+// The scripted experts solve the tasks on every backend at the rates issue 2 asks.
+class FetchExperts : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(FetchExperts, ReachSucceeds) { EXPECT_GE(expert_success_rate("FetchReach-v1", 100, GetParam()), 0.99); }
+TEST_P(FetchExperts, PushSucceeds) { EXPECT_GE(expert_success_rate("FetchPush-v1", 100, GetParam()), 0.90); }
+TEST_P(FetchExperts, PickAndPlaceSucceeds) {
+  EXPECT_GE(expert_success_rate("FetchPickAndPlace-v1", 100, GetParam()), 0.90);
+}
+TEST_P(FetchExperts, SlideSucceeds) { EXPECT_GE(expert_success_rate("FetchSlide-v1", 100, GetParam()), 0.30); }
+
+INSTANTIATE_TEST_SUITE_P(Backends, FetchExperts, ::testing::ValuesIn(physics::backend_names()));
+
+// The same reset seed starts the same episode on every backend: object, goal and gripper agree.
+TEST(FetchBackends, SameSeedSameStartOnEveryBackend) {
+  for (const std::string id : {"FetchReach-v1", "FetchPush-v1", "FetchSlide-v1", "FetchPickAndPlace-v1"}) {
+    std::vector<Observation> starts;
+    for (const std::string& backend : physics::backend_names()) {
+      EnvOptions options;
+      options.backend = backend;
+      starts.push_back(make_env(id, options)->reset(17));
+    }
+    for (std::size_t b = 1; b < starts.size(); ++b) {
+      EXPECT_LT((starts[b].achieved_goal - starts[0].achieved_goal).norm(), 0.005) << id << " backend " << b;
+      EXPECT_EQ(starts[b].desired_goal.size(), starts[0].desired_goal.size());
+      EXPECT_LT((starts[b].desired_goal - starts[0].desired_goal).norm(), 0.005) << id << " backend " << b;
+    }
+  }
+}
 
 TEST(Fetch, ObservationLayoutIsTheReferenceOne) {
   auto env = make_env("FetchPush-v1");
@@ -141,6 +167,40 @@ TEST(FetchParityMotion, ConstantActionsMoveTheGripperAsTheReferenceDoes) {
     const physics::Vec3 ours = fetch.grip_position() - ours0, theirs = ref.grip_position() - ref0;
     EXPECT_LT((ours - theirs).norm(), 0.1 * theirs.norm() + 0.002)
         << "action " << action.transpose() << ": ours " << ours.transpose() << " reference " << theirs.transpose();
+  }
+}
+
+}  // namespace
+}  // namespace goalbench::tasks
+
+namespace goalbench::tasks {
+namespace {
+
+// Our scene description compiled for MuJoCo against the reference MJCF, both in libmujoco: the same
+// open-loop actions move the grippers alike (1 cm RMS over 25 steps). This measures the fidelity of
+// the description apart from the engine difference.
+TEST(FetchMujocoFidelity, GripperFollowsTheReferenceUnderTheSameActions) {
+  const auto names = physics::backend_names();
+  if (std::find(names.begin(), names.end(), "mujoco") == names.end()) GTEST_SKIP() << "no mujoco backend";
+  if (!std::filesystem::exists(kReference / "gymnasium-robotics/fetch")) GTEST_SKIP() << "no reference assets";
+  for (const std::string id : {"FetchReach-v1", "FetchPush-v1", "FetchPickAndPlace-v1"}) {
+    EnvOptions options;
+    options.backend = "mujoco";
+    auto env = make_env(id, options);
+    reference::FetchReference ref({id, kReference});
+    env->reset(0);
+    ref.reset();
+    const auto& fetch = dynamic_cast<const fetch::FetchEnv&>(*env);
+    Rng rng(3);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    double squared = 0;
+    for (int t = 0; t < 25; ++t) {
+      const Eigen::Vector4d a(u(rng), u(rng), u(rng), 0.0);
+      env->step(a);
+      ref.step(a);
+      squared += (fetch.grip_position() - ref.grip_position()).squaredNorm();
+    }
+    EXPECT_LT(std::sqrt(squared / 25), 0.01) << id;
   }
 }
 
