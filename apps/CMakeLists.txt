@@ -1,4 +1,4 @@
-# apps: the `goalbench` command line (list, rollout, bench physics).
+# apps: the `goalbench` command line (list, rollout, bench physics, compare).
 # goalbench_cli holds the parsing and the commands, so the tests can run them in-process
 # (run_cli with string streams); the executable is a thin main around it.
 add_library(goalbench_cli
@@ -6,12 +6,15 @@ add_library(goalbench_cli
   cli/list.cpp
   cli/rollout.cpp
   cli/actions_csv.cpp
-  cli/bench_physics.cpp)
+  cli/bench_physics.cpp
+  cli/compare.cpp)
 target_include_directories(goalbench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(goalbench_cli
   PUBLIC goalbench_tasks
   PRIVATE goalbench_reference CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_features(goalbench_cli PUBLIC cxx_std_20)
+# compare --out runs scripts/plot_divergence.py from the source tree.
+target_compile_definitions(goalbench_cli PRIVATE GOALBENCH_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")
 
 add_executable(goalbench main.cpp)
 target_link_libraries(goalbench PRIVATE goalbench_cli)

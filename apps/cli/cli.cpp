@@ -120,6 +120,38 @@ int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
         "interleaved, ours, reference, ours, reference, in two rounds of N/2 steps each, and the best round of "
         "each is reported. ratio = ours / reference; us/step = 1e6 / steps per second.");
 
+    // ---- compare ----
+    CompareOptions compare_options;
+    CLI::App* compare = app.add_subcommand(
+        "compare", "The same task on several physics backends: speed, success, contacts and open-loop divergence.");
+    compare->add_option("--task", compare_options.task, "Task id, or 'all' for every registered task")->required();
+    compare->add_option("--backends", compare_options.backends,
+                        "Comma-separated backends, at least two, the first is the reference; a backend may repeat "
+                        "(known: " + backends_text + "; default: all of them)");
+    compare->add_option("--episodes", compare_options.episodes, "Episodes per task and backend (default 5)")
+        ->check(CLI::Range(1, INT_MAX));
+    compare->add_option("--seed", compare_options.seed,
+                        "Seed: episode e uses env reset(seed + e) and policy reset(seed + e) (default 0)");
+    compare->add_option("--policy", compare_options.policy,
+                        "Policy: scripted (the task's expert; default), random or zero")
+        ->check(CLI::IsMember({"random", "zero", "scripted"}));
+    compare->add_flag("--json", compare_options.json,
+                      "Print one JSON object {tasks: [{task, backends: [{backend, env_steps_per_s, success_rate, "
+                      "contacts_per_step, divergence: {mean, max, per_step_mean, per_step_max}, "
+                      "initial_difference}]}]} instead of tables");
+    compare->add_option("--out", compare_options.out_dir,
+                        "Also write DIR/compare.md, DIR/compare.json, DIR/divergence_<task>.csv and the plot "
+                        "DIR/divergence.png (scripts/plot_divergence.py with /usr/bin/python3 and matplotlib, or "
+                        "$GOALBENCH_PYTHON); files are written atomically");
+    compare->footer(
+        "Per task and backend: env steps/s (only step() is timed), the success rate of the policy run closed "
+        "loop on that backend (is_success of the last step), contacts per step (after each step). Divergence: "
+        "the first backend's closed-loop actions are replayed open loop on every backend (the first included, "
+        "a determinism check) from the same reset seeds, and the achieved goals (the gripper for Reach, the "
+        "object otherwise) are compared: the Euclidean distance to the first backend's at each step t, mean "
+        "and max over the episodes per t, and over all steps; initial difference: at reset (t = 0), max over "
+        "the episodes.");
+
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -133,6 +165,7 @@ int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
     if (*list) return run_list(list_options, out);
     if (*rollout) return run_rollout(rollout_options, out, err);
     if (*physics_cmd) return run_bench_physics(bench_options, out, err);
+    if (*compare) return run_compare(compare_options, out, err);
     err << "goalbench: error: no command (run 'goalbench --help')\n";
     return 2;
   } catch (const UsageError& e) {

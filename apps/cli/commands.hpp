@@ -49,6 +49,17 @@ struct BenchPhysicsOptions {
 };
 int run_bench_physics(const BenchPhysicsOptions& options, std::ostream& out, std::ostream& err);
 
+struct CompareOptions {
+  std::string task;      // a task id or "all"
+  std::string backends;  // comma-separated; empty: every backend of this build
+  int episodes = 5;
+  std::uint64_t seed = 0;
+  std::string policy = "scripted";  // scripted | random | zero
+  bool json = false;
+  std::string out_dir;  // empty: none
+};
+int run_compare(const CompareOptions& options, std::ostream& out, std::ostream& err);
+
 // An open-loop action file: episode -> its actions in t order.
 struct ActionTable {
   std::map<long long, std::vector<tasks::Vector>> episodes;

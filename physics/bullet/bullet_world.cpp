@@ -31,13 +31,23 @@
 #include <cmath>
 #include <stdexcept>
 
+// The same code builds against Debian's float64 Bullet (the "bullet" backend, linked in) and its
+// float build (the "bullet-f32" backend, a plugin loaded apart so the two Bullets never meet).
+#ifdef GOALBENCH_BULLET_F32
+static_assert(sizeof(btScalar) == sizeof(float), "the bullet-f32 plugin builds against Bullet's float build");
+constexpr const char* kBackendName = "bullet-f32";
+#else
 static_assert(sizeof(btScalar) == sizeof(double), "goalbench links Bullet's float64 build");
+constexpr const char* kBackendName = "bullet";
+#endif
 
 namespace goalbench::physics {
 namespace {
 
 using bullet::JointDrivesConstraint;
 using bullet::SoftWeldConstraint;
+
+constexpr double kContactCfmPerRegulariser = 0.0148;
 
 // Collision margin of every shape: small, as MuJoCo's geom margin of 1 mm, so that boxes keep
 // their corners and hulls do not grow.
@@ -147,7 +157,7 @@ class BulletWorld final : public World {
   ~BulletWorld() override;
 
   const Scene& scene() const override { return scene_; }
-  std::string_view backend_name() const override { return "bullet"; }
+  std::string_view backend_name() const override { return kBackendName; }
   void step(int n) override;
   double time() const override { return time_; }
 
@@ -259,8 +269,10 @@ BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
   info.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
   // MuJoCo's contacts are soft: regularised by (1 - d) / d of the contact impedance d, so a body
   // pressed hard on a surface sinks a little and still creeps where a force pulls it (the gripper
-  // settling on the table).
-  info.m_globalCfm = (1.0 - scene_.contact_impedance) / scene_.contact_impedance;
+  // settling on the table). Bullet regularises impulses where MuJoCo regularises accelerations
+  // against a diagonal approximation; kContactCfmPerRegulariser, measured on the Fetch scene, makes a
+  // gripper pressed on a table sink and creep as MuJoCo's does.
+  info.m_globalCfm = kContactCfmPerRegulariser * (1.0 - scene_.contact_impedance) / scene_.contact_impedance;
   info.m_frictionCFM = info.m_globalCfm;
 
   for (std::size_t i = 0; i < scene_.articulations.size(); ++i) build_articulation(static_cast<int>(i));
@@ -786,5 +798,12 @@ void BulletWorld::restore(const State& s) {
 }  // namespace
 
 std::unique_ptr<World> make_bullet_world(const Scene& scene) { return std::make_unique<BulletWorld>(scene); }
+
+#ifdef GOALBENCH_BULLET_F32
+// The plugin's entry point, found with dlsym by load_plugin_world().
+extern "C" __attribute__((visibility("default"))) World* goalbench_make_world(const Scene* scene) {
+  return new BulletWorld(*scene);
+}
+#endif
 
 }  // namespace goalbench::physics

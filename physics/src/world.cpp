@@ -1,16 +1,18 @@
 #include "goalbench/physics/world.hpp"
 
 #include "bullet_world.hpp"
+#include "mujoco_world.hpp"
 
 #include <stdexcept>
 
 namespace goalbench::physics {
 
-std::vector<std::string> backend_names() { return {"bullet"}; }
+std::vector<std::string> backend_names() { return {"bullet", "mujoco"}; }
 
 std::unique_ptr<World> make_world(const Scene& scene, std::string_view backend) {
   scene.validate();
   if (backend == "bullet") return make_bullet_world(scene);
+  if (backend == "mujoco") return make_mujoco_world(scene);
   std::string known;
   for (const auto& name : backend_names()) known += (known.empty() ? "" : ", ") + name;
   throw std::invalid_argument("unknown physics backend '" + std::string(backend) + "' (known: " + known + ")");

@@ -123,9 +123,7 @@ FetchEnv::FetchEnv(const FetchConfig& config, const EnvOptions& options)
 physics::Scene FetchEnv::build_scene() const {
   physics::Scene scene;
   scene.timestep = kTimestep;
-  // Contact softness calibrated so the gripper pressed on the table settles where the reference's
-  // does (sinking and creeping as MuJoCo's soft contact lets it): within 4 mm for Push and Slide.
-  scene.contact_impedance = 0.99985;
+  scene.contact_impedance = 0.99;  // the reference's robot geoms: solimp 0.99 0.99 0.01
   scene.solver_iterations = 10;  // Bullet's default: enough with warm starting (the tests hold it)
 
   physics::Articulation robot = fetch_robot();

@@ -1,1 +1,1 @@
-goalbench_test(apps_tests SOURCES cli_tests.cpp LIBS goalbench_cli nlohmann_json::nlohmann_json)
+goalbench_test(apps_tests SOURCES cli_tests.cpp compare_tests.cpp LIBS goalbench_cli nlohmann_json::nlohmann_json)

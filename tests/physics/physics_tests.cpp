@@ -84,6 +84,12 @@ Articulation arm() {
   return a;
 }
 
+// Every behaviour below is asserted on every backend this build knows.
+class Physics : public ::testing::TestWithParam<std::string> {};
+
+INSTANTIATE_TEST_SUITE_P(Backends, Physics, ::testing::ValuesIn(backend_names()),
+                         [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
+
 Scene drop_scene() {
   Scene s;
   s.bodies.push_back(floor_body());
@@ -93,8 +99,8 @@ Scene drop_scene() {
   return s;
 }
 
-TEST(Physics, BoxComesToRestOnTheFloorAndTouchesIt) {
-  auto world = make_world(drop_scene());
+TEST_P(Physics, BoxComesToRestOnTheFloorAndTouchesIt) {
+  auto world = make_world(drop_scene(), GetParam());
   for (int i = 0; i < 10; ++i) world->step(50);  // 1 s
   const Pose pose = world->frame_pose(FrameRef::of_body(1));
   EXPECT_NEAR(pose.position.z(), 0.025, 1e-3);
@@ -107,17 +113,17 @@ TEST(Physics, BoxComesToRestOnTheFloorAndTouchesIt) {
   EXPECT_GE(touching, 3);  // a box rests on several points
 }
 
-TEST(Physics, FallsFreelyUnderGravity) {
+TEST_P(Physics, FallsFreelyUnderGravity) {
   Scene s;
   s.bodies.push_back(falling_box(Vec3(0, 0, 10)));
-  auto world = make_world(s);
+  auto world = make_world(s, GetParam());
   world->step(250);  // 0.5 s
   const double z = world->frame_pose(FrameRef::of_body(0)).position.z();
   EXPECT_NEAR(z, 10 - 0.5 * 9.81 * 0.25, 0.01);
   EXPECT_NEAR(world->time(), 0.5, 1e-12);
 }
 
-TEST(Physics, PendulumSwingsWithTheSmallAnglePeriod) {
+TEST_P(Physics, PendulumSwingsWithTheSmallAnglePeriod) {
   // A point-like bob on a massless-looking rod: T = 2 pi sqrt(I / (m g l)).
   Scene s;
   Articulation a;
@@ -141,7 +147,7 @@ TEST(Physics, PendulumSwingsWithTheSmallAnglePeriod) {
   a.base_pose.position = Vec3(0, 0, 2);
   s.articulations.push_back(a);
   s.timestep = 0.001;
-  auto world = make_world(s);
+  auto world = make_world(s, GetParam());
   world->set_joint_state(0, 1, 0.05, 0);
   const double expected = 2 * M_PI * std::sqrt((0.25 + 1e-4) / (9.81 * 0.5));
   // Time the first return through zero from the positive side to positive again: one period.
@@ -161,7 +167,7 @@ TEST(Physics, PendulumSwingsWithTheSmallAnglePeriod) {
   EXPECT_NEAR((link.position - Vec3(0, 0, 2)).norm(), 0.0, 1e-9);
 }
 
-TEST(Physics, ArmatureSlowsTheSwingAsRotorInertia) {
+TEST_P(Physics, ArmatureSlowsTheSwingAsRotorInertia) {
   // The same pendulum with armature a: T = 2 pi sqrt((I + a) / (m g l)), a added in joint space.
   Scene s;
   Articulation a;
@@ -187,7 +193,7 @@ TEST(Physics, ArmatureSlowsTheSwingAsRotorInertia) {
   a.base_pose.position = Vec3(0, 0, 2);
   s.articulations.push_back(a);
   s.timestep = 0.001;
-  auto world = make_world(s);
+  auto world = make_world(s, GetParam());
   world->set_joint_state(0, 1, 0.05, 0);
   const double expected = 2 * M_PI * std::sqrt((0.25 + 1e-4 + 0.25) / (9.81 * 0.5));
   double previous = world->joint_position(0, 1), last_up = -1, period = -1;
@@ -203,8 +209,8 @@ TEST(Physics, ArmatureSlowsTheSwingAsRotorInertia) {
   EXPECT_NEAR(period, expected, 0.01);
 }
 
-TEST(Physics, FramePosesFollowJointAngles) {
-  auto world = make_world(drop_scene());
+TEST_P(Physics, FramePosesFollowJointAngles) {
+  auto world = make_world(drop_scene(), GetParam());
   world->set_joint_state(0, 1, M_PI / 2, 0);  // shoulder about +y: x goes to -z
   world->set_joint_state(0, 2, 0.05, 0);
   const Pose slider = world->frame_pose(FrameRef::of_link(0, 2));
@@ -212,8 +218,8 @@ TEST(Physics, FramePosesFollowJointAngles) {
   EXPECT_NEAR(world->joint_position(0, 2), 0.05, 1e-12);
 }
 
-TEST(Physics, SaveStepRestoreStepIsBitExact) {
-  auto world = make_world(drop_scene());
+TEST_P(Physics, SaveStepRestoreStepIsBitExact) {
+  auto world = make_world(drop_scene(), GetParam());
   world->set_joint_state(0, 1, 0.3, 0.5);
   world->step(40);  // the box is in the air, the arm swinging
   const State saved = world->save();
@@ -231,9 +237,37 @@ TEST(Physics, SaveStepRestoreStepIsBitExact) {
   }
 }
 
-TEST(Physics, TwoWorldsOfOneSceneStepIdentically) {
-  auto a = make_world(drop_scene());
-  auto b = make_world(drop_scene());
+// As a task uses a world: writes between steps (a finger reset each step, a moved weld target),
+// with the box resting on the floor so that the contact solver's warm start matters.
+TEST_P(Physics, SaveRestoreIsBitExactWithWritesBetweenSteps) {
+  Scene s = drop_scene();
+  TargetWeld weld;
+  weld.link = 2;
+  weld.initial_target.position = Vec3(0.5, 0.5, 0.5);
+  s.welds.push_back(weld);
+  auto world = make_world(s, GetParam());
+  auto advance = [&](int i) {
+    world->set_weld_target(0, Pose{Vec3(0.5 + 0.01 * i, 0.5, 0.5), Quat(1, 0.01 * i, 0, 0)});
+    world->step(20);
+    world->set_joint_state(0, 2, 0.0, world->joint_velocity(0, 2));
+  };
+  for (int i = 0; i < 15; ++i) advance(i);  // the box lands
+  const State saved = world->save();
+  std::vector<State> first;
+  for (int i = 0; i < 10; ++i) {
+    advance(i);
+    first.push_back(world->save());
+  }
+  world->restore(saved);
+  for (int i = 0; i < 10; ++i) {
+    advance(i);
+    ASSERT_EQ(world->save().values, first[i].values) << "diverged after " << i + 1 << " steps";
+  }
+}
+
+TEST_P(Physics, TwoWorldsOfOneSceneStepIdentically) {
+  auto a = make_world(drop_scene(), GetParam());
+  auto b = make_world(drop_scene(), GetParam());
   for (int i = 0; i < 30; ++i) {
     a->step(20);
     b->step(20);
@@ -241,8 +275,8 @@ TEST(Physics, TwoWorldsOfOneSceneStepIdentically) {
   EXPECT_EQ(a->save().values, b->save().values);
 }
 
-TEST(Physics, RestoreRefusesAStateOfAnotherScene) {
-  auto world = make_world(drop_scene());
+TEST_P(Physics, RestoreRefusesAStateOfAnotherScene) {
+  auto world = make_world(drop_scene(), GetParam());
   State wrong = world->save();
   wrong.values.pop_back();
   EXPECT_THROW(world->restore(wrong), std::invalid_argument);
@@ -250,7 +284,7 @@ TEST(Physics, RestoreRefusesAStateOfAnotherScene) {
 
 // A single link on a slide with no gravity, pulled by a weld: the error follows the critically
 // damped response e(t) = e0 (1 + t / tc) exp(-t / tc) of solref (tc, 1).
-TEST(Physics, WeldPullsLikeACriticallyDampedSpring) {
+TEST_P(Physics, WeldPullsLikeACriticallyDampedSpring) {
   Scene s;
   s.gravity = Vec3::Zero();
   Articulation a;
@@ -270,7 +304,7 @@ TEST(Physics, WeldPullsLikeACriticallyDampedSpring) {
   weld.link = 1;
   weld.softness.time_constant = 0.02;
   s.welds.push_back(weld);
-  auto world = make_world(s);
+  auto world = make_world(s, GetParam());
   world->set_weld_target(0, Pose{Vec3(0.1, 0, 0), Quat::Identity()});
   const double tc = 0.02, t = 0.04;
   world->step(static_cast<int>(std::round(t / s.timestep)));
@@ -282,7 +316,40 @@ TEST(Physics, WeldPullsLikeACriticallyDampedSpring) {
   EXPECT_NEAR(world->joint_position(0, 1), 0.1, 1e-4);
 }
 
-TEST(Physics, JointDampingDecaysVelocityAtTheRateItSets) {
+// A free-floating articulation welded through an offset frame: the offset frame, not the link
+// origin, is pulled onto the target (MuJoCo: relpose = the inverse of the offset).
+TEST_P(Physics, WeldPullsTheOffsetFrameOntoTheTarget) {
+  Scene s;
+  s.gravity = Vec3::Zero();
+  Articulation a;
+  a.name = "hand";
+  a.fixed_base = false;
+  a.base_pose.position = Vec3(0, 0, 1);
+  Link palm;
+  palm.name = "palm";
+  palm.inertial = solid_box(1.0, Vec3(0.05, 0.03, 0.02));
+  palm.collision.push_back(box(Vec3(0.05, 0.03, 0.02)));
+  a.links.push_back(palm);
+  s.articulations.push_back(a);
+  TargetWeld weld;
+  weld.name = "grip";
+  weld.link_offset = Pose{Vec3(0.2, 0, -0.1), Quat(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitZ()))};
+  weld.initial_target = a.base_pose * weld.link_offset;  // satisfied at the start
+  s.welds.push_back(weld);
+  auto world = make_world(s, GetParam());
+  world->step(50);
+  EXPECT_NEAR((world->frame_pose(FrameRef::of_link(0, 0)).position - Vec3(0, 0, 1)).norm(), 0, 1e-6);
+  const Pose target{Vec3(0.3, -0.2, 1.2), Quat(Eigen::AngleAxisd(0.7, Vec3(1, 1, 0).normalized()))};
+  world->set_weld_target(0, target);
+  world->step(1000);
+  const Pose link = world->frame_pose(FrameRef::of_link(0, 0));
+  const Pose welded = link * weld.link_offset;
+  EXPECT_NEAR((welded.position - target.position).norm(), 0, 1e-4);
+  EXPECT_NEAR(welded.orientation.angularDistance(target.orientation), 0, 1e-4);
+  EXPECT_GT((link.position - target.position).norm(), 0.1);  // the link origin sits off the target
+}
+
+TEST_P(Physics, JointDampingDecaysVelocityAtTheRateItSets) {
   Scene s;
   s.gravity = Vec3::Zero();
   Articulation a;
@@ -300,27 +367,27 @@ TEST(Physics, JointDampingDecaysVelocityAtTheRateItSets) {
   cart.collision.push_back(box(Vec3::Constant(0.05)));
   a.links.push_back(cart);
   s.articulations.push_back(a);
-  auto world = make_world(s);
+  auto world = make_world(s, GetParam());
   world->set_joint_state(0, 1, 0, 1.0);
   world->step(100);  // 0.2 s: exp(-c t / (m + a)) = exp(-2)
   EXPECT_NEAR(world->joint_velocity(0, 1), std::exp(-2.0), 0.01);
 }
 
-TEST(Physics, StiffDampingOnALightLinkStaysStable) {
+TEST_P(Physics, StiffDampingOnALightLinkStaysStable) {
   // 1000 N·s/m on 10 g would explode if applied explicitly (c dt / m = 200).
   Scene s;
   Articulation a = arm();
   a.links[2].joint.damping = 1000;
   a.links[2].inertial = solid_box(0.01, Vec3::Constant(0.01));
   s.articulations.push_back(a);
-  auto world = make_world(s);
+  auto world = make_world(s, GetParam());
   world->set_joint_state(0, 2, 0, 2.0);
   world->step(100);
   EXPECT_LT(std::abs(world->joint_velocity(0, 2)), 1e-3);
   EXPECT_TRUE(std::isfinite(world->joint_position(0, 2)));
 }
 
-TEST(Physics, PositionServoHoldsItsTargetAgainstGravity) {
+TEST_P(Physics, PositionServoHoldsItsTargetAgainstGravity) {
   Scene s = drop_scene();
   PositionServo servo;
   servo.name = "shoulder";
@@ -328,7 +395,7 @@ TEST(Physics, PositionServoHoldsItsTargetAgainstGravity) {
   servo.kp = 2000;
   servo.kv = 50;
   s.servos.push_back(servo);
-  auto world = make_world(s);
+  auto world = make_world(s, GetParam());
   world->set_servo_control(0, -0.5);
   world->step(1000);
   // Static error of a P servo is the gravity torque over kp: m g l cos(q) / kp.
@@ -336,26 +403,26 @@ TEST(Physics, PositionServoHoldsItsTargetAgainstGravity) {
   EXPECT_NEAR(q, -0.5, 0.02);
 }
 
-TEST(Physics, JointLimitsHold) {
-  auto world = make_world(drop_scene());
+TEST_P(Physics, JointLimitsHold) {
+  auto world = make_world(drop_scene(), GetParam());
   world->set_joint_state(0, 1, M_PI / 2, 0);  // slide axis along gravity
   world->step(500);
   EXPECT_LT(world->joint_position(0, 2), 0.1 + 5e-3);
   EXPECT_GT(world->joint_position(0, 2), 0.09);
 }
 
-TEST(Physics, BadScenesAreRefusedWithTheElementNamed) {
+TEST_P(Physics, BadScenesAreRefusedWithTheElementNamed) {
   Scene s = drop_scene();
   s.bodies[1].inertial.mass = -1;
   try {
-    make_world(s);
+    make_world(s, GetParam());
     FAIL() << "accepted a negative mass";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("body 'box'"), std::string::npos) << e.what();
   }
   Scene t = drop_scene();
   t.articulations[0].links[2].parent = 5;
-  EXPECT_THROW(make_world(t), std::invalid_argument);
+  EXPECT_THROW(make_world(t, GetParam()), std::invalid_argument);
   try {
     make_world(drop_scene(), "havok");
     FAIL();

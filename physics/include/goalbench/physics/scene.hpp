@@ -176,9 +176,8 @@ struct Scene {
   double timestep = 0.002;
   Vec3 gravity = Vec3(0, 0, -9.81);
   int solver_iterations = 50;
-  // MuJoCo's contact impedance d (solimp): contact rows are regularised by (1 - d) / d. Bullet
-  // weighs the regulariser differently from MuJoCo, so a scene matching a MuJoCo model calibrates it.
-  double contact_impedance = 0.9999;
+  // MuJoCo's contact impedance d (solimp): contacts are soft, regularised by (1 - d) / d.
+  double contact_impedance = 0.95;
   std::vector<Articulation> articulations;
   std::vector<Body> bodies;
   std::vector<PositionServo> servos;

@@ -1,0 +1,542 @@
+// goalbench compare: the same task on several physics backends, side by side.
+//
+// Per task and backend: env steps per second, the policy's success rate (closed loop on that
+// backend), contacts per step, and the open-loop divergence from the first backend: the first
+// backend's closed-loop actions are replayed on every backend from the same reset seeds, and the
+// achieved goals are compared step by step (the gripper position for Reach, the object position
+// for the object tasks). The first backend replays its own actions too, which checks determinism.
+#include "commands.hpp"
+
+#include "goalbench/physics/world.hpp"
+#include "goalbench/tasks/registry.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+#include <system_error>
+
+#ifndef GOALBENCH_SCRIPTS_DIR
+#error "GOALBENCH_SCRIPTS_DIR must be defined (apps/CMakeLists.txt)"
+#endif
+
+extern char** environ;
+
+namespace goalbench::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string join(const std::vector<std::string>& names, const char* sep = ", ") {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : sep) + n;
+  return s;
+}
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return {};
+  const auto e = s.find_last_not_of(" \t");
+  return s.substr(b, e - b + 1);
+}
+
+// The --backends list, checked against the backends of this build (usage errors: exit 2).
+std::vector<std::string> parse_backends(const std::string& text) {
+  const std::vector<std::string> known = physics::backend_names();
+  std::vector<std::string> names;
+  if (text.empty()) {
+    names = known;
+    if (names.size() < 2)
+      throw UsageError("compare needs at least two backends, and this build knows only " + join(known) +
+                       " (use --backends, e.g. --backends " + known.front() + "," + known.front() +
+                       " to check determinism)");
+    return names;
+  }
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    item = trim(item);
+    if (item.empty()) throw UsageError("--backends '" + text + "' has an empty backend name (known: " + join(known) + ")");
+    if (std::find(known.begin(), known.end(), item) == known.end())
+      throw UsageError("unknown backend '" + item + "' in --backends (known: " + join(known) + ")");
+    names.push_back(item);
+  }
+  if (!text.empty() && text.back() == ',')
+    throw UsageError("--backends '" + text + "' has an empty backend name (known: " + join(known) + ")");
+  if (names.size() < 2)
+    throw UsageError("--backends needs at least two backends to compare (got " + std::to_string(names.size()) + ": " +
+                     join(names) + "; known: " + join(known) + ")");
+  return names;
+}
+
+// Column labels: the backend name, made unique by its position when a name repeats.
+std::vector<std::string> unique_labels(const std::vector<std::string>& names) {
+  std::vector<std::string> labels;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const auto n = std::count(names.begin(), names.end(), names[i]);
+    labels.push_back(n > 1 ? names[i] + "_" + std::to_string(i + 1) : names[i]);
+  }
+  return labels;
+}
+
+std::unique_ptr<tasks::Policy> make_policy(const std::string& name, const std::string& task, int action_dim) {
+  if (name == "scripted") return tasks::make_scripted_policy(task);
+  if (name == "random") return tasks::make_random_policy(action_dim);
+  if (name == "zero") return tasks::make_zero_policy(action_dim);
+  throw UsageError("unknown policy '" + name + "' (known: scripted, random, zero)");
+}
+
+// One recorded episode of the first backend: its actions and the achieved goal after reset (index
+// 0) and after each step (index t).
+struct Recording {
+  std::vector<tasks::Vector> actions;
+  std::vector<tasks::Vector> achieved;
+};
+
+struct BackendResult {
+  std::string backend;
+  std::string label;
+  bool reference = false;
+  long long steps = 0;
+  double steps_per_s = 0.0;
+  double success_rate = 0.0;
+  double contacts_per_step = 0.0;
+  std::vector<double> per_step_mean, per_step_max;  // index t: 0 = at reset, t = after step t
+  std::vector<int> per_step_episodes;               // episodes that reach t
+  double mean = 0.0, max = 0.0;                     // over every step t >= 1 of every episode
+  double initial_difference = 0.0;                  // max over episodes at t = 0
+};
+
+struct TaskResult {
+  std::string task;
+  std::vector<BackendResult> backends;
+};
+
+// Closed loop on one backend: timing, success and contacts; the first backend also records.
+void closed_loop(tasks::Env& env, tasks::Policy& policy, const CompareOptions& o, BackendResult& result,
+                 std::vector<Recording>* record) {
+  using Clock = std::chrono::steady_clock;
+  Clock::duration stepping{};
+  long long steps = 0, contacts = 0;
+  int successes = 0;
+  for (int e = 0; e < o.episodes; ++e) {
+    const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(e);
+    tasks::Observation obs = env.reset(seed);
+    policy.reset(seed);
+    Recording rec;
+    if (record) rec.achieved.push_back(obs.achieved_goal);
+    bool success = false;
+    while (true) {
+      tasks::Vector action = policy.act(obs);
+      const auto t0 = Clock::now();
+      tasks::StepResult r = env.step(action);
+      const auto t1 = Clock::now();
+      stepping += t1 - t0;
+      ++steps;
+      contacts += static_cast<long long>(env.world().contacts().size());
+      success = r.is_success;
+      if (record) {
+        rec.actions.push_back(std::move(action));
+        rec.achieved.push_back(r.observation.achieved_goal);
+      }
+      obs = std::move(r.observation);
+      if (r.terminated || r.truncated) break;
+    }
+    successes += success ? 1 : 0;
+    if (record) record->push_back(std::move(rec));
+  }
+  const double seconds = std::chrono::duration<double>(stepping).count();
+  result.steps = steps;
+  result.steps_per_s = seconds > 0.0 ? static_cast<double>(steps) / seconds : std::numeric_limits<double>::infinity();
+  result.success_rate = static_cast<double>(successes) / o.episodes;
+  result.contacts_per_step = steps > 0 ? static_cast<double>(contacts) / static_cast<double>(steps) : 0.0;
+}
+
+// Open loop: replays the recorded actions from the same seeds and compares the achieved goals.
+void replay(tasks::Env& env, const CompareOptions& o, const std::vector<Recording>& recordings, BackendResult& result) {
+  const bool terminate = env.terminate_on_success();
+  env.set_terminate_on_success(false);  // every recorded action is replayed
+  std::vector<std::vector<double>> distances;
+  for (int e = 0; e < o.episodes; ++e) {
+    const Recording& rec = recordings[static_cast<std::size_t>(e)];
+    const tasks::Observation obs = env.reset(o.seed + static_cast<std::uint64_t>(e));
+    std::vector<double> d{(obs.achieved_goal - rec.achieved[0]).norm()};
+    for (std::size_t t = 0; t < rec.actions.size(); ++t) {
+      const tasks::StepResult r = env.step(rec.actions[t]);
+      d.push_back((r.observation.achieved_goal - rec.achieved[t + 1]).norm());
+      if (r.truncated) break;
+    }
+    distances.push_back(std::move(d));
+  }
+  env.set_terminate_on_success(terminate);
+
+  std::size_t length = 0;
+  for (const auto& d : distances) length = std::max(length, d.size());
+  result.per_step_mean.assign(length, 0.0);
+  result.per_step_max.assign(length, 0.0);
+  result.per_step_episodes.assign(length, 0);
+  double sum = 0.0;
+  long long count = 0;
+  result.max = 0.0;
+  result.initial_difference = 0.0;
+  for (const auto& d : distances) {
+    for (std::size_t t = 0; t < d.size(); ++t) {
+      result.per_step_mean[t] += d[t];
+      result.per_step_max[t] = std::max(result.per_step_max[t], d[t]);
+      ++result.per_step_episodes[t];
+      if (t == 0) {
+        result.initial_difference = std::max(result.initial_difference, d[t]);
+      } else {
+        sum += d[t];
+        ++count;
+        result.max = std::max(result.max, d[t]);
+      }
+    }
+  }
+  for (std::size_t t = 0; t < length; ++t)
+    if (result.per_step_episodes[t] > 0) result.per_step_mean[t] /= result.per_step_episodes[t];
+  result.mean = count > 0 ? sum / static_cast<double>(count) : 0.0;
+}
+
+TaskResult compare_task(const std::string& id, const std::vector<std::string>& backends,
+                        const std::vector<std::string>& labels, const CompareOptions& o) {
+  TaskResult task{id, {}};
+  std::vector<Recording> recordings;
+  for (std::size_t b = 0; b < backends.size(); ++b) {
+    tasks::EnvOptions env_options;
+    env_options.backend = backends[b];
+    const auto env = tasks::make_env(id, env_options);
+    const auto policy = make_policy(o.policy, id, env->spec().action_dim);
+    BackendResult result;
+    result.backend = backends[b];
+    result.label = labels[b];
+    result.reference = b == 0;
+    closed_loop(*env, *policy, o, result, b == 0 ? &recordings : nullptr);
+    replay(*env, o, recordings, result);
+    task.task = env->spec().id;
+    task.backends.push_back(std::move(result));
+  }
+  return task;
+}
+
+nlohmann::ordered_json number(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+}
+
+nlohmann::ordered_json to_json(const std::vector<TaskResult>& results, const std::vector<std::string>& backends,
+                               const CompareOptions& o) {
+  nlohmann::ordered_json j;
+  j["policy"] = o.policy;
+  j["episodes"] = o.episodes;
+  j["seed"] = o.seed;
+  j["backends"] = backends;
+  j["reference_backend"] = backends.front();
+  j["divergence_metric"] =
+      "Euclidean distance (m) between the achieved goal on the backend and on the reference backend, replaying the "
+      "reference's closed-loop actions open loop from the same reset seeds; per_step index t: 0 = at reset, t = "
+      "after step t; mean/max over every step t >= 1; initial_difference = max over episodes at t = 0";
+  j["tasks"] = nlohmann::ordered_json::array();
+  for (const TaskResult& t : results) {
+    nlohmann::ordered_json jt;
+    jt["task"] = t.task;
+    jt["backends"] = nlohmann::ordered_json::array();
+    for (const BackendResult& b : t.backends) {
+      nlohmann::ordered_json jb;
+      jb["backend"] = b.backend;
+      jb["reference"] = b.reference;
+      jb["env_steps"] = b.steps;
+      jb["env_steps_per_s"] = number(b.steps_per_s);
+      jb["success_rate"] = b.success_rate;
+      jb["contacts_per_step"] = b.contacts_per_step;
+      jb["divergence"] = {{"mean", b.mean},
+                          {"max", b.max},
+                          {"per_step_mean", b.per_step_mean},
+                          {"per_step_max", b.per_step_max}};
+      jb["initial_difference"] = b.initial_difference;
+      jt["backends"].push_back(std::move(jb));
+    }
+    j["tasks"].push_back(std::move(jt));
+  }
+  return j;
+}
+
+std::string fixed(double v, int decimals) {
+  if (!std::isfinite(v)) return "-";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(decimals) << v;
+  return s.str();
+}
+
+// Distances in metres: 0 exactly prints as 0, the rest with four significant digits.
+std::string metres(double v) {
+  if (v == 0.0) return "0";
+  std::ostringstream s;
+  s << std::setprecision(4) << v;
+  return s.str();
+}
+
+const std::vector<std::string> kHeader = {"backend",  "steps/s",  "success",     "contacts/step",
+                                          "div mean", "div max", "initial diff"};
+
+std::vector<std::vector<std::string>> table_rows(const TaskResult& t) {
+  std::vector<std::vector<std::string>> rows;
+  for (const BackendResult& b : t.backends)
+    rows.push_back({b.label + (b.reference ? " (ref)" : ""), fixed(b.steps_per_s, 0), fixed(b.success_rate, 2),
+                    fixed(b.contacts_per_step, 2), metres(b.mean), metres(b.max), metres(b.initial_difference)});
+  return rows;
+}
+
+std::string summary_line(const CompareOptions& o, const std::vector<std::string>& backends) {
+  return "policy " + o.policy + ", " + std::to_string(o.episodes) + " episode" + (o.episodes == 1 ? "" : "s") +
+         " (reset seeds " + std::to_string(o.seed) + ".." + std::to_string(o.seed + static_cast<std::uint64_t>(o.episodes) - 1) +
+         "), backends " + join(backends, ",");
+}
+
+const char* kNotes =
+    "steps/s: env step() calls only. success: is_success of the last step, the policy closed loop on that\n"
+    "backend. div: distance (m) between the achieved goals (gripper for Reach, object otherwise) on that\n"
+    "backend and on the reference (ref) backend, replaying the reference's actions open loop from the same\n"
+    "reset seeds; mean and max over all steps of all episodes (the reference's own replay checks\n"
+    "determinism). initial diff: at reset, max over episodes.\n";
+
+void print_text(std::ostream& out, const std::vector<TaskResult>& results, const CompareOptions& o,
+                const std::vector<std::string>& backends) {
+  out << "compare: " << summary_line(o, backends) << '\n';
+  const std::ios::fmtflags flags = out.flags();
+  for (const TaskResult& t : results) {
+    std::vector<std::vector<std::string>> table{kHeader};
+    for (auto& row : table_rows(t)) table.push_back(std::move(row));
+    std::vector<std::size_t> width(kHeader.size(), 0);
+    for (const auto& line : table)
+      for (std::size_t c = 0; c < line.size(); ++c) width[c] = std::max(width[c], line[c].size());
+    out << '\n' << t.task << '\n';
+    for (const auto& line : table) {
+      for (std::size_t c = 0; c < line.size(); ++c) {
+        if (c == 0) {
+          out << std::left << std::setw(static_cast<int>(width[c])) << line[c];
+        } else {
+          out << "  " << std::right << std::setw(static_cast<int>(width[c])) << line[c];
+        }
+      }
+      out << '\n';
+    }
+  }
+  out.flags(flags);
+  out << '\n' << kNotes;
+}
+
+std::string markdown(const std::vector<TaskResult>& results, const CompareOptions& o,
+                     const std::vector<std::string>& backends) {
+  std::ostringstream md;
+  md << "# goalbench compare\n\n" << summary_line(o, backends) << ".\n";
+  for (const TaskResult& t : results) {
+    md << "\n## " << t.task << "\n\n|";
+    for (const auto& h : kHeader) md << ' ' << h << " |";
+    md << "\n|";
+    for (std::size_t c = 0; c < kHeader.size(); ++c) md << (c == 0 ? " --- |" : " ---: |");
+    md << '\n';
+    for (const auto& row : table_rows(t)) {
+      md << '|';
+      for (const auto& cell : row) md << ' ' << cell << " |";
+      md << '\n';
+    }
+  }
+  md << '\n' << kNotes;
+  return md.str();
+}
+
+std::string divergence_csv(const TaskResult& t) {
+  std::ostringstream csv;
+  csv << std::setprecision(17) << 't';
+  std::size_t length = 0;
+  for (const BackendResult& b : t.backends) {
+    csv << ',' << b.label << "_mean," << b.label << "_max";
+    length = std::max(length, b.per_step_mean.size());
+  }
+  csv << '\n';
+  for (std::size_t i = 0; i < length; ++i) {
+    csv << i;
+    for (const BackendResult& b : t.backends) {
+      if (i < b.per_step_mean.size() && b.per_step_episodes[i] > 0) {
+        csv << ',' << b.per_step_mean[i] << ',' << b.per_step_max[i];
+      } else {
+        csv << ",,";
+      }
+    }
+    csv << '\n';
+  }
+  return csv.str();
+}
+
+std::string file_safe(const std::string& id) {
+  std::string s = id;
+  for (char& c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')) c = '_';
+  return s;
+}
+
+// Writes PATH.tmp and renames it to PATH, so that no partial file ever has the final name.
+void write_atomically(const fs::path& path, const std::string& content) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw std::runtime_error("cannot write '" + tmp.string() + "'");
+    f << content;
+    f.close();
+    if (!f) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw std::runtime_error("error writing '" + tmp.string() + "'");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw std::runtime_error("cannot rename '" + tmp.string() + "' to '" + path.string() + "': " + ec.message());
+  }
+}
+
+std::string shell_quote(const std::string& s) {
+  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./=:,+") ==
+                        std::string::npos)
+    return s;
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string last_line(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!trim(line).empty()) last = trim(line);
+  return last;
+}
+
+// Runs PYTHON scripts/plot_divergence.py --out DIR/divergence.png.tmp CSV..., then renames the PNG
+// into place. Throws std::runtime_error naming the command if it cannot run or fails.
+void plot(const fs::path& dir, const std::vector<fs::path>& csvs) {
+  const char* python_env = std::getenv("GOALBENCH_PYTHON");
+  const std::string python = python_env && *python_env ? python_env : "/usr/bin/python3";
+  const fs::path script = fs::path(GOALBENCH_SCRIPTS_DIR) / "plot_divergence.py";
+  const fs::path png = dir / "divergence.png";
+  const fs::path tmp = dir / "divergence.png.tmp";
+  const fs::path log = dir / "divergence.png.log";
+
+  std::vector<std::string> args{python, script.string(), "--out", tmp.string()};
+  for (const auto& c : csvs) args.push_back(c.string());
+  std::string command;
+  for (const auto& a : args) {
+    if (!command.empty()) command += ' ';
+    command += shell_quote(a);
+  }
+
+  auto cleanup = [&] {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    fs::remove(log, ec);
+  };
+  auto fail = [&](const std::string& why) {
+    cleanup();
+    std::error_code ignored;
+    fs::remove(png, ignored);  // a plot of an earlier run would not match the new files
+    throw std::runtime_error("plot failed: '" + command + "' " + why + " (the other files in '" + dir.string() +
+                             "' were written)");
+  };
+
+  std::error_code ec;
+  if (!fs::is_regular_file(script, ec)) fail("cannot run: no script '" + script.string() + "'");
+
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  posix_spawn_file_actions_addclose(&actions, STDIN_FILENO);
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, python.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) fail(std::string("cannot run: ") + std::strerror(spawned));
+
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) fail(std::string("cannot wait for it: ") + std::strerror(errno));
+  }
+  const std::string output = last_line(log);
+  std::string detail;
+  if (!output.empty()) detail.append(": ").append(output);
+  if (WIFSIGNALED(status)) fail("was killed by signal " + std::to_string(WTERMSIG(status)) + detail);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    fail(code == 127 && output.empty() ? "cannot run: exit status 127 (no such program?)"
+                                       : "exited with status " + std::to_string(code) + detail);
+  }
+  if (!fs::is_regular_file(tmp, ec)) fail("wrote no image" + detail);
+  fs::rename(tmp, png, ec);
+  if (ec) fail("ran, but renaming '" + tmp.string() + "' to '" + png.string() + "' failed: " + ec.message());
+  cleanup();
+}
+
+}  // namespace
+
+int run_compare(const CompareOptions& o, std::ostream& out, std::ostream& err) {
+  if (o.episodes < 1) throw UsageError("--episodes must be at least 1");
+  const std::vector<std::string> backends = parse_backends(o.backends);
+  const std::vector<std::string> labels = unique_labels(backends);
+  // An unknown id fails in make_env (std::invalid_argument naming it: exit 1) before any output.
+  const std::vector<std::string> ids = o.task == "all" ? tasks::task_ids() : std::vector<std::string>{o.task};
+
+  std::vector<TaskResult> results;
+  for (const std::string& id : ids) results.push_back(compare_task(id, backends, labels, o));
+
+  const nlohmann::ordered_json j = to_json(results, backends, o);
+  std::vector<fs::path> csvs;
+  fs::path dir;
+  if (!o.out_dir.empty()) {
+    dir = o.out_dir;
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir))
+      throw std::runtime_error("cannot create output folder '" + dir.string() + "'" + (ec ? ": " + ec.message() : ""));
+    write_atomically(dir / "compare.json", j.dump(2) + "\n");
+    write_atomically(dir / "compare.md", markdown(results, o, backends));
+    for (const TaskResult& t : results) {
+      csvs.push_back(dir / ("divergence_" + file_safe(t.task) + ".csv"));
+      write_atomically(csvs.back(), divergence_csv(t));
+    }
+  }
+
+  if (o.json) {
+    out << j.dump(2) << '\n';
+  } else {
+    print_text(out, results, o, backends);
+  }
+  out.flush();
+
+  if (!o.out_dir.empty()) {
+    plot(dir, csvs);
+    err << "goalbench: wrote compare.md, compare.json, " << csvs.size() << " divergence CSV"
+        << (csvs.size() == 1 ? "" : "s") << " and divergence.png in '" << dir.string() << "'\n";
+  }
+  return 0;
+}
+
+}  // namespace goalbench::cli
