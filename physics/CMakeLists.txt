@@ -2,10 +2,25 @@
 add_library(goalbench_physics
   src/scene.cpp
   src/world.cpp
+  src/plugin_world.cpp
   bullet/bullet_world.cpp
   bullet/drive_constraints.cpp
   mujoco/mjcf.cpp
   mujoco/mujoco_world.cpp)
 target_include_directories(goalbench_physics PUBLIC include PRIVATE bullet mujoco)
 target_include_directories(goalbench_physics SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
-target_link_libraries(goalbench_physics PUBLIC Eigen3::Eigen PRIVATE PkgConfig::BULLET ${MUJOCO_LIBRARY})
+target_link_libraries(goalbench_physics PUBLIC Eigen3::Eigen PRIVATE PkgConfig::BULLET ${MUJOCO_LIBRARY} ${CMAKE_DL_LIBS})
+
+# "bullet-f32": the same Bullet backend built against Debian's float build of Bullet, as a plugin
+# that goalbench_physics loads into its own symbol scope (the float and float64 Bullets share names).
+pkg_check_modules(BULLET_F32 IMPORTED_TARGET bullet)
+if(BULLET_F32_FOUND)
+  add_library(goalbench_bullet_f32 MODULE src/scene.cpp bullet/bullet_world.cpp bullet/drive_constraints.cpp)
+  target_include_directories(goalbench_bullet_f32 PRIVATE include bullet)
+  target_compile_definitions(goalbench_bullet_f32 PRIVATE GOALBENCH_BULLET_F32)
+  target_link_libraries(goalbench_bullet_f32 PRIVATE Eigen3::Eigen PkgConfig::BULLET_F32)
+  set_target_properties(goalbench_bullet_f32 PROPERTIES CXX_VISIBILITY_PRESET hidden POSITION_INDEPENDENT_CODE ON)
+  add_dependencies(goalbench_physics goalbench_bullet_f32)
+  target_compile_definitions(goalbench_physics PRIVATE GOALBENCH_HAS_BULLET_F32
+    GOALBENCH_PLUGIN_DIR="$<TARGET_FILE_DIR:goalbench_bullet_f32>")
+endif()

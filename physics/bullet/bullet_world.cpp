@@ -53,8 +53,10 @@ constexpr double kContactCfmPerRegulariser = 0.0148;
 // their corners and hulls do not grow.
 constexpr double kMargin = 0.001;
 
-btVector3 bt(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-btQuaternion bt(const Quat& q) { return {q.x(), q.y(), q.z(), q.w()}; }
+btVector3 bt(const Vec3& v) { return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z())); }
+btQuaternion bt(const Quat& q) {
+  return btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w()));
+}
 btTransform bt(const Pose& p) { return btTransform(bt(p.orientation), bt(p.position)); }
 Vec3 eig(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
 Quat eig(const btQuaternion& q) { return Quat(q.w(), q.x(), q.y(), q.z()); }

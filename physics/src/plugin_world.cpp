@@ -11,7 +11,7 @@ namespace goalbench::physics {
 
 std::filesystem::path plugin_path(const std::string& backend) {
   const char* dir = std::getenv("GOALBENCH_PLUGIN_DIR");
-  const std::filesystem::path base = dir ? dir : GOALBENCH_PLUGIN_DIR;
+  const std::filesystem::path base = dir ? std::filesystem::path(dir) : std::filesystem::path(GOALBENCH_PLUGIN_DIR);
   std::string file = "libgoalbench_" + backend + ".so";
   for (char& c : file)
     if (c == '-') c = '_';

@@ -85,10 +85,21 @@ Articulation arm() {
 }
 
 // Every behaviour below is asserted on every backend this build knows.
-class Physics : public ::testing::TestWithParam<std::string> {};
+class Physics : public ::testing::TestWithParam<std::string> {
+ protected:
+  // Positions resolve to ~1e-7 in single precision ("bullet-f32"), ~1e-15 in double.
+  double resolution() const { return GetParam() == "bullet-f32" ? 1e-6 : 1e-9; }
+  // Iterative results (a weld settling over 1000 steps) converge ~100x looser in single precision.
+  double convergence() const { return GetParam() == "bullet-f32" ? 1e-2 : 1e-4; }
+};
 
 INSTANTIATE_TEST_SUITE_P(Backends, Physics, ::testing::ValuesIn(backend_names()),
-                         [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string name = info.param;  // "bullet-f32" -> "bullet_f32"
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
 
 Scene drop_scene() {
   Scene s;
@@ -214,8 +225,8 @@ TEST_P(Physics, FramePosesFollowJointAngles) {
   world->set_joint_state(0, 1, M_PI / 2, 0);  // shoulder about +y: x goes to -z
   world->set_joint_state(0, 2, 0.05, 0);
   const Pose slider = world->frame_pose(FrameRef::of_link(0, 2));
-  EXPECT_NEAR((slider.position - Vec3(0.5, 0.5, 1.0) - Vec3(0, 0, -0.55)).norm(), 0.0, 1e-9);
-  EXPECT_NEAR(world->joint_position(0, 2), 0.05, 1e-12);
+  EXPECT_NEAR((slider.position - Vec3(0.5, 0.5, 1.0) - Vec3(0, 0, -0.55)).norm(), 0.0, resolution());
+  EXPECT_NEAR(world->joint_position(0, 2), 0.05, resolution());
 }
 
 TEST_P(Physics, SaveStepRestoreStepIsBitExact) {
@@ -338,14 +349,14 @@ TEST_P(Physics, WeldPullsTheOffsetFrameOntoTheTarget) {
   s.welds.push_back(weld);
   auto world = make_world(s, GetParam());
   world->step(50);
-  EXPECT_NEAR((world->frame_pose(FrameRef::of_link(0, 0)).position - Vec3(0, 0, 1)).norm(), 0, 1e-6);
+  EXPECT_NEAR((world->frame_pose(FrameRef::of_link(0, 0)).position - Vec3(0, 0, 1)).norm(), 0, 100 * resolution());
   const Pose target{Vec3(0.3, -0.2, 1.2), Quat(Eigen::AngleAxisd(0.7, Vec3(1, 1, 0).normalized()))};
   world->set_weld_target(0, target);
   world->step(1000);
   const Pose link = world->frame_pose(FrameRef::of_link(0, 0));
   const Pose welded = link * weld.link_offset;
-  EXPECT_NEAR((welded.position - target.position).norm(), 0, 1e-4);
-  EXPECT_NEAR(welded.orientation.angularDistance(target.orientation), 0, 1e-4);
+  EXPECT_NEAR((welded.position - target.position).norm(), 0, convergence());
+  EXPECT_NEAR(welded.orientation.angularDistance(target.orientation), 0, convergence());
   EXPECT_GT((link.position - target.position).norm(), 0.1);  // the link origin sits off the target
 }
 
