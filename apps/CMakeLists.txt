@@ -7,7 +7,8 @@ add_library(goalbench_cli
   cli/rollout.cpp
   cli/actions_csv.cpp
   cli/bench_physics.cpp
-  cli/compare.cpp)
+  cli/compare.cpp
+  cli/text_table.cpp)
 target_include_directories(goalbench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(goalbench_cli
   PUBLIC goalbench_tasks

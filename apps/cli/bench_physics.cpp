@@ -136,24 +136,9 @@ int run_bench_physics(const BenchPhysicsOptions& o, std::ostream& out, std::ostr
     table.push_back({r.task, fixed(r.ours, 0), fixed(1e6 / r.ours, 1), r.reference ? fixed(*r.reference, 0) : "-",
                      r.reference ? fixed(1e6 / *r.reference, 1) : "-", r.reference ? fixed(r.ours / *r.reference, 2) : "-"});
   }
-  std::vector<std::size_t> width(header.size(), 0);
-  for (const auto& line : table)
-    for (std::size_t c = 0; c < line.size(); ++c) width[c] = std::max(width[c], line[c].size());
-
-  const std::ios::fmtflags flags = out.flags();
   out << "physics: " << o.steps << " env steps per task, best of " << kRounds << " interleaved rounds of ~"
       << o.steps / kRounds << " (backend " << backend << ", seed " << o.seed << ")\n";
-  for (const auto& line : table) {
-    for (std::size_t c = 0; c < line.size(); ++c) {
-      if (c == 0) {
-        out << std::left << std::setw(static_cast<int>(width[c])) << line[c];
-      } else {
-        out << "  " << std::right << std::setw(static_cast<int>(width[c])) << line[c];
-      }
-    }
-    out << '\n';
-  }
-  out.flags(flags);
+  print_aligned(out, table);
   out << "ratio = goalbench / mujoco-ref steps per second (> 1: goalbench is faster)\n";
   return 0;
 }

@@ -13,6 +13,9 @@
 
 namespace goalbench::cli {
 
+// Prints rows as columns: the first left-aligned, the others right-aligned, two spaces apart.
+void print_aligned(std::ostream& out, const std::vector<std::vector<std::string>>& rows);
+
 // A command line that parsed but makes no sense (exit code 2, like CLI11's own parse errors).
 class UsageError : public std::runtime_error {
  public:

@@ -316,26 +316,12 @@ const char* kNotes =
 void print_text(std::ostream& out, const std::vector<TaskResult>& results, const CompareOptions& o,
                 const std::vector<std::string>& backends) {
   out << "compare: " << summary_line(o, backends) << '\n';
-  const std::ios::fmtflags flags = out.flags();
   for (const TaskResult& t : results) {
     std::vector<std::vector<std::string>> table{kHeader};
     for (auto& row : table_rows(t)) table.push_back(std::move(row));
-    std::vector<std::size_t> width(kHeader.size(), 0);
-    for (const auto& line : table)
-      for (std::size_t c = 0; c < line.size(); ++c) width[c] = std::max(width[c], line[c].size());
     out << '\n' << t.task << '\n';
-    for (const auto& line : table) {
-      for (std::size_t c = 0; c < line.size(); ++c) {
-        if (c == 0) {
-          out << std::left << std::setw(static_cast<int>(width[c])) << line[c];
-        } else {
-          out << "  " << std::right << std::setw(static_cast<int>(width[c])) << line[c];
-        }
-      }
-      out << '\n';
-    }
+    print_aligned(out, table);
   }
-  out.flags(flags);
   out << '\n' << kNotes;
 }
 

@@ -1,4 +1,5 @@
 // goalbench compare, run in-process through run_cli.
+#include "run_cli.hpp"
 #include "goalbench/cli/cli.hpp"
 #include "goalbench/physics/world.hpp"
 
@@ -19,23 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-Result run(std::vector<std::string> args) {
-  args.insert(args.begin(), "goalbench");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::ostringstream out, err;
-  Result r;
-  r.code = goalbench::cli::run_cli(static_cast<int>(args.size()), argv.data(), out, err);
-  r.out = out.str();
-  r.err = err.str();
-  return r;
-}
+using goalbench::cli::testing::Result;
+using goalbench::cli::testing::run;
 
 std::string read_file(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);

@@ -2,6 +2,7 @@
 // description's collision rules and weld offsets onto MuJoCo's.
 #include "goalbench/physics/world.hpp"
 #include "mjcf.hpp"
+#include "scene_builders.hpp"
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
@@ -12,42 +13,11 @@
 namespace goalbench::physics {
 namespace {
 
-Shape box(const Vec3& half) {
-  Shape s;
-  s.type = ShapeType::Box;
-  s.size = half;
-  return s;
-}
+using testing::box;
+using testing::floor_body;
+using testing::solid_box;
 
-Inertial solid_box(double mass, const Vec3& half) {
-  Inertial in;
-  in.mass = mass;
-  const Vec3 d = 2 * half;
-  in.inertia = Vec3(mass / 12 * (d.y() * d.y() + d.z() * d.z()), mass / 12 * (d.x() * d.x() + d.z() * d.z()),
-                    mass / 12 * (d.x() * d.x() + d.y() * d.y()))
-                   .asDiagonal();
-  return in;
-}
-
-Body free_box(const std::string& name, const Vec3& position) {
-  Body b;
-  b.name = name;
-  b.pose.position = position;
-  b.inertial = solid_box(1.0, Vec3::Constant(0.05));
-  b.collision.push_back(box(Vec3::Constant(0.05)));
-  return b;
-}
-
-Body floor_body() {
-  Body floor;
-  floor.name = "floor";
-  floor.is_static = true;
-  Shape plane;
-  plane.type = ShapeType::Plane;
-  plane.size = Vec3(1, 1, 1);
-  floor.collision.push_back(plane);
-  return floor;
-}
+Body free_box(const std::string& name, const Vec3& position) { return testing::free_box(name, position, 0.05); }
 
 // Fixed base with two sibling slider links whose boxes overlap at the base (siblings: MuJoCo's
 // parent-child filter does not separate them, only the collision bits can).

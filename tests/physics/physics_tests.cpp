@@ -1,5 +1,6 @@
 // The physics layer: the scene description compiled by a backend behaves as the description says.
 #include "goalbench/physics/world.hpp"
+#include "scene_builders.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,48 +9,9 @@
 namespace goalbench::physics {
 namespace {
 
-Shape box(const Vec3& half) {
-  Shape s;
-  s.type = ShapeType::Box;
-  s.size = half;
-  return s;
-}
+using namespace testing;
 
-Inertial solid_box(double mass, const Vec3& half) {
-  Inertial in;
-  in.mass = mass;
-  const Vec3 d = 2 * half;
-  in.inertia = Vec3(mass / 12 * (d.y() * d.y() + d.z() * d.z()), mass / 12 * (d.x() * d.x() + d.z() * d.z()),
-                    mass / 12 * (d.x() * d.x() + d.y() * d.y()))
-                   .asDiagonal();
-  return in;
-}
-
-Link root_link() {
-  Link root;
-  root.name = "root";
-  return root;
-}
-
-Body floor_body() {
-  Body floor;
-  floor.name = "floor";
-  floor.is_static = true;
-  Shape plane;
-  plane.type = ShapeType::Plane;
-  plane.size = Vec3(1, 1, 1);
-  floor.collision.push_back(plane);
-  return floor;
-}
-
-Body falling_box(const Vec3& position) {
-  Body b;
-  b.name = "box";
-  b.pose.position = position;
-  b.inertial = solid_box(1.0, Vec3::Constant(0.025));
-  b.collision.push_back(box(Vec3::Constant(0.025)));
-  return b;
-}
+Body falling_box(const Vec3& position) { return free_box("box", position, 0.025); }
 
 // A two-link arm on a fixed base: a revolute shoulder about y, then a prismatic slide along x.
 Articulation arm() {
@@ -134,90 +96,36 @@ TEST_P(Physics, FallsFreelyUnderGravity) {
   EXPECT_NEAR(world->time(), 0.5, 1e-12);
 }
 
-TEST_P(Physics, PendulumSwingsWithTheSmallAnglePeriod) {
-  // A point-like bob on a massless-looking rod: T = 2 pi sqrt(I / (m g l)).
-  Scene s;
-  Articulation a;
-  a.name = "pendulum";
-  a.links.push_back(root_link());
-  Link bob;
-  bob.name = "bob";
-  bob.parent = 0;
-  bob.joint.type = JointType::Revolute;
-  bob.joint.name = "hinge";
-  bob.joint.axis = Vec3::UnitY();
-  bob.inertial.mass = 1.0;
-  bob.inertial.com = Vec3(0, 0, -0.5);
-  bob.inertial.inertia = Mat3::Identity() * 1e-4;
-  Shape ball;
-  ball.type = ShapeType::Sphere;
-  ball.size = Vec3::Constant(0.01);
-  ball.local.position = bob.inertial.com;
-  bob.collision.push_back(ball);
-  a.links.push_back(bob);
-  a.base_pose.position = Vec3(0, 0, 2);
-  s.articulations.push_back(a);
-  s.timestep = 0.001;
-  auto world = make_world(s, GetParam());
-  world->set_joint_state(0, 1, 0.05, 0);
-  const double expected = 2 * M_PI * std::sqrt((0.25 + 1e-4) / (9.81 * 0.5));
-  // Time the first return through zero from the positive side to positive again: one period.
-  double previous = world->joint_position(0, 1), last_up = -1, period = -1;
-  for (int i = 0; i < 4000 && period < 0; ++i) {
-    world->step(1);
-    const double q = world->joint_position(0, 1);
+// Time from one upward zero crossing of the hinge angle to the next: one period.
+double swing_period(World& world, int max_steps) {
+  world.set_joint_state(0, 1, 0.05, 0);
+  double previous = world.joint_position(0, 1), last_up = -1;
+  for (int i = 0; i < max_steps; ++i) {
+    world.step(1);
+    const double q = world.joint_position(0, 1);
     if (previous < 0 && q >= 0) {
-      if (last_up >= 0) period = world->time() - last_up;
-      last_up = world->time();
+      if (last_up >= 0) return world.time() - last_up;
+      last_up = world.time();
     }
     previous = q;
   }
-  EXPECT_NEAR(period, expected, 0.005);
+  return -1;
+}
+
+TEST_P(Physics, PendulumSwingsWithTheSmallAnglePeriod) {
+  // A point-like bob: T = 2 pi sqrt(I / (m g l)).
+  auto world = make_world(pendulum_scene(0.0, 0.0), GetParam());
+  EXPECT_NEAR(swing_period(*world, 4000), 2 * M_PI * std::sqrt((0.25 + 1e-4) / (9.81 * 0.5)), 0.005);
   // The bob hangs below the hinge along the link frame's -z.
   const Pose link = world->frame_pose(FrameRef::of_link(0, 1));
-  EXPECT_NEAR((link.position - Vec3(0, 0, 2)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((link.position - Vec3(0, 0, 2)).norm(), 0.0, resolution());
 }
 
 TEST_P(Physics, ArmatureSlowsTheSwingAsRotorInertia) {
-  // The same pendulum with armature a: T = 2 pi sqrt((I + a) / (m g l)), a added in joint space.
-  Scene s;
-  Articulation a;
-  a.name = "pendulum";
-  a.links.push_back(root_link());
-  Link bob;
-  bob.name = "bob";
-  bob.parent = 0;
-  bob.joint.type = JointType::Revolute;
-  bob.joint.name = "hinge";
-  bob.joint.axis = Vec3::UnitY();
-  bob.joint.armature = 0.25;
-  bob.joint.origin.orientation = Quat(Eigen::AngleAxisd(0.3, Vec3::UnitZ()));  // axis not along a parent axis
-  bob.inertial.mass = 1.0;
-  bob.inertial.com = Vec3(0, 0, -0.5);
-  bob.inertial.inertia = Mat3::Identity() * 1e-4;
-  Shape ball;
-  ball.type = ShapeType::Sphere;
-  ball.size = Vec3::Constant(0.01);
-  ball.local.position = bob.inertial.com;
-  bob.collision.push_back(ball);
-  a.links.push_back(bob);
-  a.base_pose.position = Vec3(0, 0, 2);
-  s.articulations.push_back(a);
-  s.timestep = 0.001;
-  auto world = make_world(s, GetParam());
-  world->set_joint_state(0, 1, 0.05, 0);
-  const double expected = 2 * M_PI * std::sqrt((0.25 + 1e-4 + 0.25) / (9.81 * 0.5));
-  double previous = world->joint_position(0, 1), last_up = -1, period = -1;
-  for (int i = 0; i < 6000 && period < 0; ++i) {
-    world->step(1);
-    const double q = world->joint_position(0, 1);
-    if (previous < 0 && q >= 0) {
-      if (last_up >= 0) period = world->time() - last_up;
-      last_up = world->time();
-    }
-    previous = q;
-  }
-  EXPECT_NEAR(period, expected, 0.01);
+  // With armature a: T = 2 pi sqrt((I + a) / (m g l)), a added in joint space; the hinge frame
+  // turned so its axis lies along no axis of the parent.
+  auto world = make_world(pendulum_scene(0.25, 0.3), GetParam());
+  EXPECT_NEAR(swing_period(*world, 6000), 2 * M_PI * std::sqrt((0.25 + 1e-4 + 0.25) / (9.81 * 0.5)), 0.01);
 }
 
 TEST_P(Physics, FramePosesFollowJointAngles) {

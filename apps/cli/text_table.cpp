@@ -1,0 +1,27 @@
+#include "commands.hpp"
+
+#include <algorithm>
+#include <iomanip>
+
+namespace goalbench::cli {
+
+void print_aligned(std::ostream& out, const std::vector<std::vector<std::string>>& rows) {
+  std::vector<std::size_t> width;
+  for (const auto& row : rows) {
+    width.resize(std::max(width.size(), row.size()), 0);
+    for (std::size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], row[c].size());
+  }
+  const std::ios::fmtflags flags = out.flags();
+  for (const auto& row : rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      if (c == 0)
+        out << std::left << std::setw(static_cast<int>(width[c])) << row[c];
+      else
+        out << "  " << std::right << std::setw(static_cast<int>(width[c])) << row[c];
+    }
+    out << '\n';
+  }
+  out.flags(flags);
+}
+
+}  // namespace goalbench::cli

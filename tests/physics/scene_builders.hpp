@@ -1,0 +1,84 @@
+// Small scenes the physics tests build on: primitives, a floor, boxes, a pendulum.
+#pragma once
+
+#include "goalbench/physics/scene.hpp"
+
+#include <string>
+
+namespace goalbench::physics::testing {
+
+inline Shape box(const Vec3& half) {
+  Shape s;
+  s.type = ShapeType::Box;
+  s.size = half;
+  return s;
+}
+
+inline Inertial solid_box(double mass, const Vec3& half) {
+  Inertial in;
+  in.mass = mass;
+  const Vec3 d = 2 * half;
+  in.inertia = Vec3(mass / 12 * (d.y() * d.y() + d.z() * d.z()), mass / 12 * (d.x() * d.x() + d.z() * d.z()),
+                    mass / 12 * (d.x() * d.x() + d.y() * d.y()))
+                   .asDiagonal();
+  return in;
+}
+
+inline Link root_link() {
+  Link root;
+  root.name = "root";
+  return root;
+}
+
+inline Body floor_body() {
+  Body floor;
+  floor.name = "floor";
+  floor.is_static = true;
+  Shape plane;
+  plane.type = ShapeType::Plane;
+  plane.size = Vec3(1, 1, 1);
+  floor.collision.push_back(plane);
+  return floor;
+}
+
+// A free box of the given half size and 1 kg.
+inline Body free_box(const std::string& name, const Vec3& position, double half) {
+  Body b;
+  b.name = name;
+  b.pose.position = position;
+  b.inertial = solid_box(1.0, Vec3::Constant(half));
+  b.collision.push_back(box(Vec3::Constant(half)));
+  return b;
+}
+
+// A 1 kg point-like bob 0.5 m below a hinge about y at (0, 0, 2), the hinge frame turned by
+// `hinge_yaw` about z, with the given armature.
+inline Scene pendulum_scene(double armature, double hinge_yaw) {
+  Scene s;
+  Articulation a;
+  a.name = "pendulum";
+  a.links.push_back(root_link());
+  Link bob;
+  bob.name = "bob";
+  bob.parent = 0;
+  bob.joint.type = JointType::Revolute;
+  bob.joint.name = "hinge";
+  bob.joint.axis = Vec3::UnitY();
+  bob.joint.armature = armature;
+  bob.joint.origin.orientation = Quat(Eigen::AngleAxisd(hinge_yaw, Vec3::UnitZ()));
+  bob.inertial.mass = 1.0;
+  bob.inertial.com = Vec3(0, 0, -0.5);
+  bob.inertial.inertia = Mat3::Identity() * 1e-4;
+  Shape ball;
+  ball.type = ShapeType::Sphere;
+  ball.size = Vec3::Constant(0.01);
+  ball.local.position = bob.inertial.com;
+  bob.collision.push_back(ball);
+  a.links.push_back(bob);
+  a.base_pose.position = Vec3(0, 0, 2);
+  s.articulations.push_back(a);
+  s.timestep = 0.001;
+  return s;
+}
+
+}  // namespace goalbench::physics::testing
