@@ -39,7 +39,12 @@ class PushExpert final : public Policy {
   Vector act(const Observation& o) override {
     const Vector3d grip = grip_of(o), object = object_of(o);
     const Vector2d to_goal = o.desired_goal.head<2>() - object.head<2>();
-    if (to_goal.norm() < 0.01) return toward(grip, Vector3d(grip.x(), grip.y(), object.z() + 0.05), 0.0);
+    // Well inside the threshold: let go and keep clear, unless the object drifts back out.
+    if (to_goal.norm() < kDone) phase_ = Phase::Done;
+    if (phase_ == Phase::Done) {
+      if (to_goal.norm() < kRetry) return toward(grip, Vector3d(grip.x(), grip.y(), object.z() + 0.06), 0.0);
+      phase_ = Phase::Approach;
+    }
     const Vector2d dir = to_goal.normalized();
     const Vector2d behind = object.head<2>() - dir * kBehind;
     const double off_line = (grip.head<2>() - behind).norm();
@@ -51,6 +56,8 @@ class PushExpert final : public Policy {
         if (off_line > 0.03) phase_ = Phase::Approach;
         if (grip.z() - object.z() < 0.01) phase_ = Phase::Push;
         return toward(grip, Vector3d(behind.x(), behind.y(), object.z()), 0.0);
+      case Phase::Done:
+        break;
       case Phase::Push: {
         if (off_line > 0.035) {  // lost the object: go round again
           phase_ = Phase::Approach;
@@ -65,8 +72,10 @@ class PushExpert final : public Policy {
   }
 
  private:
-  enum class Phase { Approach, Lower, Push };
+  enum class Phase { Approach, Lower, Push, Done };
   static constexpr double kBehind = 0.05;
+  static constexpr double kDone = 0.015;   // of the 0.05 threshold
+  static constexpr double kRetry = 0.035;
   Phase phase_ = Phase::Approach;
 };
 
