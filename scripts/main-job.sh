@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs, builds and runs the main job: the Fetch task-suite benchmark against MuJoCo on the
-# reference models, and scripted rollouts of every Fetch task with a step trace, into ./out.
+# reference models, scripted rollouts of every Fetch task with a step trace, and the backends
+# compared (table and divergence plot), into ./out.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -13,4 +14,5 @@ for task in $(./build/goalbench list); do
     --json --trace "out/$task-scripted.csv" > "out/$task-scripted.json"
   echo "$task scripted expert: $(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["success_rate"])' "out/$task-scripted.json") success over 20 episodes"
 done
-echo "written: out/bench-physics.{txt,json}, out/<task>-scripted.{json,csv}"
+./build/goalbench compare --task all --episodes 5 --seed 0 --out out/compare
+echo "written: out/bench-physics.{txt,json}, out/<task>-scripted.{json,csv}, out/compare/{compare.md,divergence.png}"
