@@ -211,6 +211,8 @@ class BulletWorld final : public World {
   std::vector<double> controls_;
   std::vector<Pose> weld_targets_;
   double time_ = 0;
+  // Set when a write moved things since the last physics step: contacts() then finds them anew.
+  mutable bool contacts_stale_ = false;
   // Scratch for kinematics and velocities, sized once.
   mutable btAlignedObjectArray<btQuaternion> scratch_q_;
   mutable btAlignedObjectArray<btVector3> scratch_v_;
@@ -588,6 +590,7 @@ void BulletWorld::drop_contact_caches() {
 
 void BulletWorld::step(int n) {
   drop_contact_caches();
+  contacts_stale_ = false;
   for (int k = 0; k < n; ++k) {
     for (std::size_t s = 0; s < scene_.servos.size(); ++s) {
       const PositionServo& servo = scene_.servos[s];
@@ -667,6 +670,11 @@ double BulletWorld::joint_velocity(int articulation, int link) const {
 }
 
 std::vector<Contact> BulletWorld::contacts() const {
+  if (contacts_stale_) {
+    // Collision detection alone: it fills the contact cache, which the next step() drops anyway.
+    world_->performDiscreteCollisionDetection();
+    contacts_stale_ = false;
+  }
   std::vector<Contact> out;
   for (int m = 0; m < dispatcher_->getNumManifolds(); ++m) {
     const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
@@ -688,6 +696,7 @@ void BulletWorld::set_joint_state(int articulation, int link, double position, d
   a.body->setJointPos(owner, position);
   a.body->setJointVel(owner, velocity);
   update_kinematics(articulation);
+  contacts_stale_ = true;
 }
 
 void BulletWorld::set_body_state(int body, const Pose& pose, const Twist& velocity) {
@@ -701,6 +710,7 @@ void BulletWorld::set_body_state(int body, const Pose& pose, const Twist& veloci
   b.body->setInterpolationAngularVelocity(bt(velocity.angular));
   b.body->clearForces();
   b.body->updateInertiaTensor();
+  contacts_stale_ = true;
 }
 
 std::size_t BulletWorld::state_size() const {
@@ -795,6 +805,7 @@ void BulletWorld::restore(const State& s) {
   }
   time_ = s.time;
   drop_contact_caches();
+  contacts_stale_ = true;
 }
 
 }  // namespace

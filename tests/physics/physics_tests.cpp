@@ -86,6 +86,24 @@ TEST_P(Physics, BoxComesToRestOnTheFloorAndTouchesIt) {
   EXPECT_GE(touching, 3);  // a box rests on several points
 }
 
+TEST_P(Physics, ContactsAreReportedRightAfterARestore) {
+  auto world = make_world(drop_scene(), GetParam());
+  world->step(500);  // the box rests on the floor
+  const std::size_t resting = world->contacts().size();
+  ASSERT_GE(resting, 3u);
+  const State saved = world->save();
+  world->set_body_state(1, Pose{Vec3(0, 0, 0.5), Quat::Identity()});  // lifted: no contact
+  EXPECT_EQ(world->contacts().size(), 0u);
+  world->restore(saved);
+  EXPECT_EQ(world->contacts().size(), resting);
+  // Looking did not change what follows: the same steps give the same state as without it.
+  auto other = make_world(drop_scene(), GetParam());
+  other->step(500);
+  world->step(20);
+  other->step(20);
+  EXPECT_EQ(world->save().values, other->save().values);
+}
+
 TEST_P(Physics, FallsFreelyUnderGravity) {
   Scene s;
   s.bodies.push_back(falling_box(Vec3(0, 0, 10)));
