@@ -60,6 +60,7 @@ Vector to_vector(const Vec3& v) { return Vector(v); }
 FetchConfig reach_config() {
   FetchConfig c;
   c.id = "FetchReach-v1";
+  c.details = "Fetch arm: move the gripper to a goal in the air (Gymnasium-Robotics FetchReach-v1)";
   c.has_object = false;
   c.target_in_the_air = true;
   c.gripper_extra_height = 0.2;
@@ -70,12 +71,14 @@ FetchConfig reach_config() {
 FetchConfig push_config() {
   FetchConfig c;
   c.id = "FetchPush-v1";
+  c.details = "Fetch arm, gripper blocked: push a 5 cm block to a goal on the table (FetchPush-v1)";
   return c;
 }
 
 FetchConfig slide_config() {
   FetchConfig c;
   c.id = "FetchSlide-v1";
+  c.details = "Fetch arm, gripper blocked: strike a puck to a goal out of reach on a low-friction table (FetchSlide-v1)";
   c.puck = true;
   c.gripper_extra_height = -0.02;
   c.obj_range = 0.1;
@@ -88,6 +91,7 @@ FetchConfig slide_config() {
 FetchConfig pick_and_place_config() {
   FetchConfig c;
   c.id = "FetchPickAndPlace-v1";
+  c.details = "Fetch arm with fingers: carry a 5 cm block to a goal on the table or up to 45 cm above it (FetchPickAndPlace-v1)";
   c.block_gripper = false;
   c.target_in_the_air = true;
   c.gripper_extra_height = 0.2;
@@ -106,8 +110,7 @@ TaskSpec make_spec(const FetchConfig& c) {
   s.substeps = kSubsteps;
   s.distance_threshold = kThreshold;
   s.terminate_on_success = false;
-  s.details = c.has_object ? "Fetch arm, object goal (3-D), 25-D observation, 50 steps, threshold 0.05 m"
-                           : "Fetch arm, gripper goal (3-D), 10-D observation, 50 steps, threshold 0.05 m";
+  s.details = c.details;
   return s;
 }
 

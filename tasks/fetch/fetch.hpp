@@ -10,6 +10,7 @@ namespace goalbench::tasks::fetch {
 
 struct FetchConfig {
   std::string id;
+  std::string details;  // what the task asks, for `goalbench list --details`
   bool has_object = true;
   bool block_gripper = true;
   bool target_in_the_air = false;
