@@ -1,5 +1,5 @@
-// Google Benchmark: one env step (20 physics steps) of each Fetch task on Bullet, and of the same
-// task on its reference MJCF in MuJoCo, side by side. Compare the ratios, not the absolutes.
+// Google Benchmark: one env step (20 physics steps) of each Fetch task on each of our backends, and
+// of the same task on its reference MJCF in MuJoCo, side by side. Compare the ratios, not the absolutes.
 #include "goalbench/reference/fetch_reference.hpp"
 #include "goalbench/tasks/registry.hpp"
 
@@ -17,8 +17,10 @@ Eigen::Vector4d random_action(std::mt19937& rng) {
   return {u(rng), u(rng), u(rng), u(rng)};
 }
 
-void BM_Goalbench(benchmark::State& state, const std::string& id) {
-  auto env = goalbench::tasks::make_env(id);
+void BM_Goalbench(benchmark::State& state, const std::string& id, const std::string& backend) {
+  goalbench::tasks::EnvOptions options;
+  options.backend = backend;
+  auto env = goalbench::tasks::make_env(id, options);
   std::mt19937 rng(0);
   env->reset(0);
   int t = 0;
@@ -60,8 +62,9 @@ void BM_MujocoReference(benchmark::State& state, const std::string& id) {
 
 const int registered = [] {
   for (const char* id : {"FetchReach-v1", "FetchPush-v1", "FetchSlide-v1", "FetchPickAndPlace-v1"}) {
-    benchmark::RegisterBenchmark((std::string("goalbench/") + id).c_str(), BM_Goalbench, std::string(id))
-        ->Unit(benchmark::kMicrosecond);
+    for (const std::string& backend : goalbench::physics::backend_names())
+      benchmark::RegisterBenchmark(("goalbench/" + backend + "/" + id).c_str(), BM_Goalbench, std::string(id), backend)
+          ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark((std::string("mujoco_reference/") + id).c_str(), BM_MujocoReference, std::string(id))
         ->Unit(benchmark::kMicrosecond);
   }
