@@ -37,25 +37,7 @@ std::size_t count_fields(const std::string& line) {
   return static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
 }
 
-// A fresh folder per test, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() / ("goalbench_apps_" + std::string(info->name()) + "_" +
-                                         std::to_string(std::hash<std::string>{}(fs::current_path().string())));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
+using goalbench::cli::testing::TempDir;
 
 const std::vector<std::string> kFetch = {"FetchReach-v1", "FetchPush-v1", "FetchSlide-v1", "FetchPickAndPlace-v1"};
 
@@ -115,7 +97,7 @@ TEST(Cli, RolloutTextOutput) {
 }
 
 TEST(Cli, TraceAndReplayReproduceTheRolloutBitForBit) {
-  const TempDir dir;
+  const TempDir dir("goalbench_apps");
   const fs::path trace = dir / "trace.csv", replay = dir / "replay.csv";
   const Result a = run({"rollout", "--task", "FetchReach-v1", "--policy", "random", "--episodes", "2", "--seed", "7",
                         "--json", "--trace", trace.string()});
@@ -149,7 +131,7 @@ TEST(Cli, TraceAndReplayReproduceTheRolloutBitForBit) {
 }
 
 TEST(Cli, ScriptedTraceOfPushHasTheObjectColumns) {
-  const TempDir dir;
+  const TempDir dir("goalbench_apps");
   const fs::path trace = dir / "push.csv";
   const Result r = run({"rollout", "--task", "FetchPush-v1", "--policy", "scripted", "--episodes", "1", "--trace", trace.string()});
   ASSERT_EQ(r.code, 0) << r.err;
@@ -159,7 +141,7 @@ TEST(Cli, ScriptedTraceOfPushHasTheObjectColumns) {
 }
 
 TEST(Cli, ReplayWithoutEpisodesTakesThemFromTheFile) {
-  const TempDir dir;
+  const TempDir dir("goalbench_apps");
   const fs::path actions = dir / "actions.csv";
   std::ofstream(actions) << "t,a0,a1,a2,a3,episode,note\n"
                             "1,0,0,0.5,0,0,x\n"
@@ -188,7 +170,7 @@ TEST(Cli, UnknownTaskIsARuntimeErrorNamingIt) {
 }
 
 TEST(Cli, NanInActionsFileNamesFileAndLine) {
-  const TempDir dir;
+  const TempDir dir("goalbench_apps");
   const fs::path actions = dir / "bad.csv";
   std::ofstream(actions) << "episode,t,a0,a1,a2,a3\n"
                             "0,0,0.1,0.2,0.3,0.4\n"
@@ -201,7 +183,7 @@ TEST(Cli, NanInActionsFileNamesFileAndLine) {
 }
 
 TEST(Cli, MalformedActionsFilesNameFileAndLine) {
-  const TempDir dir;
+  const TempDir dir("goalbench_apps");
   struct Case {
     const char* text;
     const char* line;
@@ -228,7 +210,7 @@ TEST(Cli, MalformedActionsFilesNameFileAndLine) {
 }
 
 TEST(Cli, FailedRolloutLeavesNoTraceFile) {
-  const TempDir dir;
+  const TempDir dir("goalbench_apps");
   const fs::path actions = dir / "actions.csv", trace = dir / "trace.csv";
   // Episode 1 is missing: the error comes before any step; a trace must not appear.
   std::ofstream(actions) << "episode,t,a0,a1,a2,a3\n0,0,0,0,0,0\n";

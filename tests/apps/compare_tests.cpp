@@ -37,24 +37,7 @@ std::vector<std::string> lines_of(const std::string& text) {
   return lines;
 }
 
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() / ("goalbench_compare_" + std::string(info->name()) + "_" +
-                                         std::to_string(std::hash<std::string>{}(fs::current_path().string())));
-    fs::remove_all(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
+using goalbench::cli::testing::TempDir;
 
 bool has_backend(const std::string& name) {
   const auto names = goalbench::physics::backend_names();
@@ -112,7 +95,7 @@ TEST(Compare, TextTableHasARowPerBackend) {
 }
 
 TEST(Compare, OutWritesTheReportTheCsvAndThePlot) {
-  const TempDir dir;
+  const TempDir dir("goalbench_compare", false);
   const fs::path out = dir / "report";  // created by the command
   const Result r = run(with(kReachTwice, {"--json", "--out", out.string()}));
   ASSERT_EQ(r.code, 0) << r.err;
@@ -146,7 +129,7 @@ TEST(Compare, OutWritesTheReportTheCsvAndThePlot) {
 }
 
 TEST(Compare, AFailedPlotNamesTheCommandAndKeepsTheOtherFiles) {
-  const TempDir dir;
+  const TempDir dir("goalbench_compare", false);
   ASSERT_EQ(setenv("GOALBENCH_PYTHON", "/bin/false", 1), 0);
   const Result r = run({"compare", "--task", "FetchReach-v1", "--backends", "bullet,bullet", "--episodes", "1", "--out",
                         dir.path().string()});

@@ -3,6 +3,11 @@
 
 #include "goalbench/cli/cli.hpp"
 
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <functional>
+
 #include <sstream>
 #include <string>
 #include <vector>
@@ -26,5 +31,30 @@ inline Result run(std::vector<std::string> args) {
   r.err = err.str();
   return r;
 }
+
+// A folder of the current test's own, removed before and after it; created unless the test wants
+// the command to create it.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& prefix, bool create = true) {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = std::filesystem::temp_directory_path() /
+            (prefix + "_" + std::string(info->name()) + "_" +
+             std::to_string(std::hash<std::string>{}(std::filesystem::current_path().string())));
+    std::filesystem::remove_all(path_);
+    if (create) std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
 
 }  // namespace goalbench::cli::testing

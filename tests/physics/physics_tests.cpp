@@ -222,21 +222,7 @@ TEST_P(Physics, RestoreRefusesAStateOfAnotherScene) {
 // A single link on a slide with no gravity, pulled by a weld: the error follows the critically
 // damped response e(t) = e0 (1 + t / tc) exp(-t / tc) of solref (tc, 1).
 TEST_P(Physics, WeldPullsLikeACriticallyDampedSpring) {
-  Scene s;
-  s.gravity = Vec3::Zero();
-  Articulation a;
-  a.name = "slider";
-  a.links.push_back(root_link());
-  Link cart;
-  cart.name = "cart";
-  cart.parent = 0;
-  cart.joint.type = JointType::Prismatic;
-  cart.joint.name = "x";
-  cart.joint.axis = Vec3::UnitX();
-  cart.inertial = solid_box(3.0, Vec3::Constant(0.05));
-  cart.collision.push_back(box(Vec3::Constant(0.05)));
-  a.links.push_back(cart);
-  s.articulations.push_back(a);
+  Scene s = slider_scene(3.0);
   TargetWeld weld;
   weld.link = 1;
   weld.softness.time_constant = 0.02;
@@ -287,24 +273,7 @@ TEST_P(Physics, WeldPullsTheOffsetFrameOntoTheTarget) {
 }
 
 TEST_P(Physics, JointDampingDecaysVelocityAtTheRateItSets) {
-  Scene s;
-  s.gravity = Vec3::Zero();
-  Articulation a;
-  a.name = "slider";
-  a.links.push_back(root_link());
-  Link cart;
-  cart.name = "cart";
-  cart.parent = 0;
-  cart.joint.type = JointType::Prismatic;
-  cart.joint.name = "x";
-  cart.joint.axis = Vec3::UnitX();
-  cart.joint.damping = 20.0;
-  cart.joint.armature = 1.0;
-  cart.inertial = solid_box(1.0, Vec3::Constant(0.05));
-  cart.collision.push_back(box(Vec3::Constant(0.05)));
-  a.links.push_back(cart);
-  s.articulations.push_back(a);
-  auto world = make_world(s, GetParam());
+  auto world = make_world(slider_scene(1.0, 20.0, 1.0), GetParam());
   world->set_joint_state(0, 1, 0, 1.0);
   world->step(100);  // 0.2 s: exp(-c t / (m + a)) = exp(-2)
   EXPECT_NEAR(world->joint_velocity(0, 1), std::exp(-2.0), 0.01);

@@ -81,4 +81,26 @@ inline Scene pendulum_scene(double armature, double hinge_yaw) {
   return s;
 }
 
+// A cart of `mass` on a slide along x from a fixed root, no gravity: one prismatic dof.
+inline Scene slider_scene(double mass, double damping = 0.0, double armature = 0.0) {
+  Scene s;
+  s.gravity = Vec3::Zero();
+  Articulation a;
+  a.name = "slider";
+  a.links.push_back(root_link());
+  Link cart;
+  cart.name = "cart";
+  cart.parent = 0;
+  cart.joint.type = JointType::Prismatic;
+  cart.joint.name = "x";
+  cart.joint.axis = Vec3::UnitX();
+  cart.joint.damping = damping;
+  cart.joint.armature = armature;
+  cart.inertial = solid_box(mass, Vec3::Constant(0.05));
+  cart.collision.push_back(box(Vec3::Constant(0.05)));
+  a.links.push_back(cart);
+  s.articulations.push_back(a);
+  return s;
+}
+
 }  // namespace goalbench::physics::testing
