@@ -69,6 +69,18 @@ void Env::set_goal(const Vector& goal) {
 
 Observation Env::observe() const { return {observation_vector(), achieved_goal(), goal_}; }
 
+std::vector<GoalMarker> Env::goal_markers() const {
+  if (goal_.size() != 3) return {};
+  GoalMarker marker;
+  marker.pose.position = goal_;
+  marker.shape.type = physics::ShapeType::Sphere;
+  marker.shape.size = physics::Vec3(0.02, 0.0, 0.0);
+  marker.shape.rgba = {1.0f, 0.0f, 0.0f, 0.5f};
+  marker.shape.collides = false;
+  marker.shape.name = "goal";
+  return {marker};
+}
+
 EnvState Env::save_state() const { return {world_->save(), goal_, elapsed_, rng_, save_task_state()}; }
 
 void Env::restore_state(const EnvState& state) {
