@@ -1,0 +1,118 @@
+// Soft Actor-Critic for goal-conditioned tasks with a sparse reward (Haarnoja et al. 2018, with
+// automatic entropy tuning), on the networks of mlp.hpp in single precision.
+#pragma once
+
+#include "goalbench/learner/mlp.hpp"
+#include "goalbench/learner/normalizer.hpp"
+#include "goalbench/learner/replay_buffer.hpp"
+
+#include <Eigen/Core>
+
+#include <random>
+#include <vector>
+
+namespace goalbench::learner {
+
+struct SacOptions {
+  std::vector<int> hidden = {256, 256, 256};
+  double actor_learning_rate = 1e-3;
+  double critic_learning_rate = 1e-3;
+  double entropy_learning_rate = 1e-3;
+  double gamma = 0.98;
+  double polyak = 0.95;  // target <- polyak * target + (1 - polyak) * online, at each target update
+  double initial_entropy_coef = 1.0;
+  bool tune_entropy = true;   // false: the coefficient stays at initial_entropy_coef
+  double target_entropy = 0;  // used when target_entropy_set; otherwise -action_dim
+  bool target_entropy_set = false;
+  bool clip_target = true;  // TD targets clipped to [-1 / (1 - gamma), 0], the sparse reward's range
+  double log_std_min = -5.0, log_std_max = 2.0;
+  Init init = Init::Xavier;
+};
+
+struct SacDimensions {
+  int observation = 0, goal = 0, action = 0;
+};
+
+struct UpdateStats {
+  double critic_loss = 0;  // 0.5 * (mean squared TD error of Q1 + of Q2)
+  double actor_loss = 0;   // mean(alpha * log pi - min Q)
+  double entropy_coef = 0;
+  double mean_q = 0;
+};
+
+// Which critics a value is read from (the curriculum's narrow interface).
+enum class ValueSource { Online, Target, Lagged };
+
+class Sac {
+ public:
+  using Matrix = Eigen::MatrixXf;
+
+  Sac(SacDimensions dims, SacOptions options, std::uint64_t seed);
+
+  const SacDimensions& dimensions() const { return dims_; }
+  const SacOptions& options() const { return options_; }
+
+  // Per-thread scratch for acting, so that several collectors can share one read-only agent.
+  struct ActingScratch {
+    Mlp<float>::Cache cache;
+    Matrix input;
+  };
+  // An action in [-1, 1]^A for each column pair (observation, goal); the mean action when
+  // `deterministic`, else a sample drawn with `rng`. Thread-safe for distinct scratches.
+  Matrix act(const RowMatrix& observations, const RowMatrix& goals, bool deterministic, std::mt19937_64& rng,
+             ActingScratch& scratch) const;
+
+  // One gradient step of the critics, the actor and the entropy coefficient on a batch.
+  UpdateStats update(const TransitionBatch& batch);
+  // The Polyak step of the target critics.
+  void update_targets();
+
+  // V(s, g) = min_i Q_i(s, mu(s, g), g), mu the mean action, from the chosen critics (no entropy term).
+  Eigen::VectorXf value(const RowMatrix& observations, const RowMatrix& goals, ValueSource source) const;
+  // The lagged critics become a copy of the target critics.
+  void sync_lagged();
+
+  Normalizer& observation_normalizer() { return observation_normalizer_; }
+  Normalizer& goal_normalizer() { return goal_normalizer_; }
+  double entropy_coef() const;
+  // Multiply-adds of one update per sample (forward and backward passes of all networks).
+  std::int64_t update_macs_per_sample() const;
+
+  void save(ByteWriter& out) const;
+  // Restores a saved agent; throws (through the reader) if it was saved with other dimensions.
+  void load(ByteReader& in);
+  // Only the parts needed to act: the actor and the normalisers.
+  void save_policy(ByteWriter& out) const;
+  void load_policy(ByteReader& in);
+
+ private:
+  // [normalised observation; normalised goal], one column per sample.
+  void actor_input(const Eigen::Ref<const Matrix>& observations, const RowMatrix& goals, Matrix& out) const;
+  // Squashed Gaussian from the actor's output rows (mean, pre-log-std); writes the action, and the
+  // log-probability with its intermediate terms when `noise` is given.
+  struct PolicySample {
+    Matrix noise, log_std, std, action;
+    Eigen::RowVectorXf log_prob;
+  };
+  void sample_policy(const Matrix& actor_output, std::mt19937_64* rng, PolicySample& out) const;
+  Eigen::VectorXf min_q(const Mlp<float>& q1, const Mlp<float>& q2, const Matrix& actor_in) const;
+
+  SacDimensions dims_;
+  SacOptions options_;
+  Mlp<float> actor_, q1_, q2_, q1_target_, q2_target_, q1_lagged_, q2_lagged_;
+  Adam<float> actor_optimizer_, q1_optimizer_, q2_optimizer_;
+  double log_entropy_coef_ = 0;
+  ScalarAdam entropy_optimizer_;
+  Normalizer observation_normalizer_, goal_normalizer_;
+  mutable std::mt19937_64 rng_;
+
+  // Scratch of update(), kept to avoid allocating per step.
+  struct UpdateScratch {
+    Matrix actor_in, actor_in_next, critic_in, critic_in_next, critic_in_policy, input_gradient_1, input_gradient_2;
+    Mlp<float>::Cache actor_cache, actor_next_cache, q1_cache, q2_cache, q1_target_cache, q2_target_cache,
+        q1_policy_cache, q2_policy_cache;
+    PolicySample next_sample, sample;
+  } scratch_;
+};
+
+}  // namespace goalbench::learner

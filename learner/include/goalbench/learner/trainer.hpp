@@ -1,0 +1,109 @@
+// Training runs: SAC (+HER) on a task, with evaluation, a run directory, checkpoints and resume.
+//
+// A run directory holds
+//   config.json     every option of the run (enough to repeat it),
+//   metrics.csv     one row per evaluation,
+//   checkpoint.bin  networks, optimisers, normalisers, counters, generator states and (by default)
+//                   the replay buffer, written atomically after each evaluation,
+//   policy.bin      the actor and normalisers alone, for eval / rollout / render.
+#pragma once
+
+#include "goalbench/learner/sac.hpp"
+#include "goalbench/tasks/env.hpp"
+
+#include <nlohmann/json_fwd.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <ostream>
+#include <string>
+
+namespace goalbench::learner {
+
+struct TrainOptions {
+  std::string task;
+  std::string backend = "bullet";
+  bool her = true;
+  double her_k = 4;  // future_p = 1 - 1 / (1 + k)
+  std::int64_t steps = 10000;
+  std::uint64_t seed = 0;
+  int envs = 2;                     // environments collecting in parallel threads, one episode each per cycle
+  double updates_per_step = 0.4;    // gradient updates per environment step (the HER baselines: 40 per 100)
+  int batch_size = 256;
+  std::int64_t buffer_capacity = 1000000;
+  std::int64_t eval_every = 2000;   // environment steps between evaluations
+  int eval_episodes = 20;
+  std::uint64_t eval_seed = 1000000000;  // evaluation episode i resets with eval_seed + i
+  std::optional<bool> terminate_on_success;  // unset: the task's default
+  bool checkpoint_buffer = true;    // the replay buffer goes into checkpoint.bin (exact resume)
+  SacOptions sac;
+  bool gamma_set = false;  // false: gamma = 1 - 1 / max_episode_steps
+};
+
+nlohmann::json to_json(const TrainOptions& options);
+// Throws std::runtime_error naming the field for a missing or mistyped one.
+TrainOptions train_options_from_json(const nlohmann::json& json);
+
+// One row of metrics.csv.
+struct EvalRow {
+  std::int64_t env_steps = 0, updates = 0, episodes = 0;
+  double wall_seconds = 0, success_rate = 0, mean_return = 0, critic_loss = 0, actor_loss = 0, entropy_coef = 0,
+         env_steps_per_s = 0, updates_per_s = 0, train_success_rate = 0;
+};
+const char* metrics_header();
+
+class Trainer {
+ public:
+  // A new run in `out_dir` (created; refused if it already holds a run).
+  Trainer(TrainOptions options, std::string out_dir);
+  // Continues the run in `run_dir` from its last checkpoint (or from the start if it has none);
+  // `steps`, when given, replaces the run's total. Throws naming the file if the configuration or
+  // the checkpoint is unreadable or corrupt, before anything in the directory is changed.
+  static std::unique_ptr<Trainer> resume(const std::string& run_dir, std::optional<std::int64_t> steps = {});
+  ~Trainer();
+
+  // Trains to options().steps. `progress`: a one-line display rewritten in place when `live`,
+  // otherwise one line per evaluation; null for silence.
+  void run(std::ostream* progress = nullptr, bool live = false);
+
+  const TrainOptions& options() const { return options_; }
+  const Sac& agent() const { return *agent_; }
+  std::int64_t env_steps() const { return env_steps_; }
+  const std::vector<EvalRow>& rows() const { return rows_; }
+
+ private:
+  Trainer(TrainOptions options, std::string out_dir, bool resuming);
+  struct Collected;
+  void collect_cycle(Collected& out);
+  EvalRow evaluate();
+  void write_checkpoint(double wall_seconds) const;
+  void load_checkpoint(const std::string& path);
+  void append_metrics_row(const EvalRow& row);
+
+  TrainOptions options_;
+  std::string dir_;
+  tasks::TaskSpec spec_;
+  bool terminate_on_success_ = false;
+  std::vector<std::unique_ptr<tasks::Env>> envs_;
+  std::unique_ptr<tasks::Env> reward_env_;  // compute_reward for the replay buffer
+  std::unique_ptr<Sac> agent_;
+  std::unique_ptr<ReplayBuffer> buffer_;
+  std::mt19937_64 sample_rng_;
+  TransitionBatch batch_;
+  std::int64_t env_steps_ = 0, updates_ = 0, episodes_ = 0, next_eval_at_ = 0;
+  double updates_due_ = 0, wall_offset_ = 0;
+  std::vector<EvalRow> rows_;
+  // Since the last evaluation:
+  double loss_critic_ = 0, loss_actor_ = 0;
+  std::int64_t loss_count_ = 0, train_successes_ = 0, train_episodes_ = 0;
+};
+
+// A trained policy read from a run directory's policy.bin: deterministic (the mean action).
+// Throws std::runtime_error naming the file for a missing, corrupt or mismatched policy.
+std::unique_ptr<tasks::Policy> load_policy(const std::string& run_dir, const tasks::TaskSpec& spec);
+// The task and backend a run trained on, from its config.json.
+TrainOptions read_run_config(const std::string& run_dir);
+
+}  // namespace goalbench::learner

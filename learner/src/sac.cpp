@@ -1,0 +1,295 @@
+// SAC, read top to bottom like the algorithm: update() is the critic step, the actor step and the
+// entropy step of Haarnoja et al. (2018), "Soft Actor-Critic Algorithms and Applications".
+#include "goalbench/learner/sac.hpp"
+
+#include "goalbench/learner/serialize.hpp"
+
+#include <malloc.h>
+
+#include <algorithm>
+#include <mutex>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace goalbench::learner {
+namespace {
+
+// glibc trims the heap top back to the OS after Eigen frees its packing buffers, so products
+// 240-300 wide re-fault their pages on every call and run 4x slower; a 64 MiB top pad keeps them.
+void keep_heap_top_once() {
+  static std::once_flag once;
+  std::call_once(once, [] { mallopt(M_TOP_PAD, 64 << 20); });
+}
+
+std::vector<int> layer_sizes(int in, const std::vector<int>& hidden, int out) {
+  std::vector<int> s{in};
+  s.insert(s.end(), hidden.begin(), hidden.end());
+  s.push_back(out);
+  return s;
+}
+
+constexpr float kHalfLog2Pi = 0.91893853320467274f;
+constexpr float kLog2 = 0.69314718055994531f;
+
+// log(1 - tanh(u)^2) without cancellation: 2 (log 2 - u - softplus(-2u)).
+inline float log_one_minus_tanh2(float u) {
+  const float x = -2.0f * u;
+  const float softplus = x > 0 ? x + std::log1p(std::exp(-x)) : std::log1p(std::exp(x));
+  return 2.0f * (kLog2 - u - softplus);
+}
+
+}  // namespace
+
+Sac::Sac(SacDimensions dims, SacOptions options, std::uint64_t seed)
+    : dims_(dims), options_(std::move(options)), rng_(seed) {
+  keep_heap_top_once();
+  if (dims.observation <= 0 || dims.goal <= 0 || dims.action <= 0) throw std::invalid_argument("SAC dimensions must be positive");
+  if (!(options_.gamma > 0 && options_.gamma < 1)) throw std::invalid_argument("gamma must be in (0, 1)");
+  if (!(options_.polyak >= 0 && options_.polyak < 1)) throw std::invalid_argument("polyak must be in [0, 1)");
+  if (!(options_.initial_entropy_coef > 0)) throw std::invalid_argument("the entropy coefficient must be positive");
+  const int in = dims.observation + dims.goal;
+  actor_ = Mlp<float>(layer_sizes(in, options_.hidden, 2 * dims.action), rng_, options_.init);
+  q1_ = Mlp<float>(layer_sizes(in + dims.action, options_.hidden, 1), rng_, options_.init);
+  q2_ = Mlp<float>(layer_sizes(in + dims.action, options_.hidden, 1), rng_, options_.init);
+  q1_target_ = q1_lagged_ = q1_;
+  q2_target_ = q2_lagged_ = q2_;
+  actor_optimizer_ = Adam<float>(actor_, {options_.actor_learning_rate});
+  q1_optimizer_ = Adam<float>(q1_, {options_.critic_learning_rate});
+  q2_optimizer_ = Adam<float>(q2_, {options_.critic_learning_rate});
+  log_entropy_coef_ = std::log(options_.initial_entropy_coef);
+  entropy_optimizer_.learning_rate = options_.entropy_learning_rate;
+  observation_normalizer_ = Normalizer(dims.observation);
+  goal_normalizer_ = Normalizer(dims.goal);
+  if (!options_.target_entropy_set) options_.target_entropy = -static_cast<double>(dims.action);
+}
+
+double Sac::entropy_coef() const { return std::exp(log_entropy_coef_); }
+
+void Sac::actor_input(const Eigen::Ref<const Matrix>& observations, const RowMatrix& goals, Matrix& out) const {
+  const Eigen::Index n = observations.cols();
+  out.resize(dims_.observation + dims_.goal, n);
+  observation_normalizer_.normalize(observations, out.topRows(dims_.observation));
+  goal_normalizer_.normalize(goals.transpose(), out.bottomRows(dims_.goal));
+}
+
+void Sac::sample_policy(const Matrix& actor_output, std::mt19937_64* rng, PolicySample& out) const {
+  const int A = dims_.action;
+  const Eigen::Index n = actor_output.cols();
+  const auto mean = actor_output.topRows(A);
+  const auto pre_log_std = actor_output.bottomRows(A);
+  if (!rng) {
+    out.action = mean.array().tanh();
+    return;
+  }
+  // log_std squashed into [min, max] smoothly (CleanRL's and SpinningUp's form).
+  const float lo = static_cast<float>(options_.log_std_min), hi = static_cast<float>(options_.log_std_max);
+  out.log_std = (lo + 0.5f * (hi - lo) * (pre_log_std.array().tanh() + 1.0f)).matrix();
+  out.std = out.log_std.array().exp();
+  out.noise.resize(A, n);
+  std::normal_distribution<float> normal(0.0f, 1.0f);
+  for (Eigen::Index i = 0; i < out.noise.size(); ++i) out.noise.data()[i] = normal(*rng);
+  const Matrix u = mean + out.std.cwiseProduct(out.noise);
+  out.action = u.array().tanh();
+  // log N(u; mean, std) - sum log(1 - tanh(u)^2): the change of variables through tanh.
+  out.log_prob.resize(n);
+  for (Eigen::Index c = 0; c < n; ++c) {
+    float lp = 0;
+    for (int i = 0; i < A; ++i)
+      lp += -0.5f * out.noise(i, c) * out.noise(i, c) - out.log_std(i, c) - kHalfLog2Pi - log_one_minus_tanh2(u(i, c));
+    out.log_prob[c] = lp;
+  }
+}
+
+Sac::Matrix Sac::act(const RowMatrix& observations, const RowMatrix& goals, bool deterministic, std::mt19937_64& rng,
+                     ActingScratch& scratch) const {
+  if (observations.cols() != dims_.observation || goals.cols() != dims_.goal || observations.rows() != goals.rows())
+    throw std::invalid_argument("act(): observations and goals do not match the agent's dimensions");
+  const Matrix obs = observations.transpose().cast<float>();
+  actor_input(obs, goals, scratch.input);
+  const Matrix& out = actor_.forward(scratch.input, scratch.cache);
+  PolicySample sample;
+  sample_policy(out, deterministic ? nullptr : &rng, sample);
+  return sample.action;
+}
+
+Eigen::VectorXf Sac::min_q(const Mlp<float>& q1, const Mlp<float>& q2, const Matrix& actor_in) const {
+  Mlp<float>::Cache cache;
+  PolicySample mean_action;
+  sample_policy(actor_.forward(actor_in, cache), nullptr, mean_action);
+  Matrix critic_in(actor_in.rows() + dims_.action, actor_in.cols());
+  critic_in << actor_in, mean_action.action;
+  const Eigen::RowVectorXf v1 = q1.forward(critic_in, cache);
+  const Eigen::RowVectorXf v2 = q2.forward(critic_in, cache);
+  return v1.cwiseMin(v2).transpose();
+}
+
+Eigen::VectorXf Sac::value(const RowMatrix& observations, const RowMatrix& goals, ValueSource source) const {
+  if (observations.cols() != dims_.observation || goals.cols() != dims_.goal || observations.rows() != goals.rows())
+    throw std::invalid_argument("value(): observations and goals do not match the agent's dimensions");
+  Matrix in;
+  actor_input(observations.transpose().cast<float>(), goals, in);
+  switch (source) {
+    case ValueSource::Online: return min_q(q1_, q2_, in);
+    case ValueSource::Target: return min_q(q1_target_, q2_target_, in);
+    case ValueSource::Lagged: return min_q(q1_lagged_, q2_lagged_, in);
+  }
+  throw std::logic_error("unknown value source");
+}
+
+void Sac::sync_lagged() {
+  q1_lagged_ = q1_target_;
+  q2_lagged_ = q2_target_;
+}
+
+UpdateStats Sac::update(const TransitionBatch& batch) {
+  const int A = dims_.action;
+  const Eigen::Index B = batch.observations.cols();
+  const float inv_b = 1.0f / static_cast<float>(B);
+  const float alpha = static_cast<float>(entropy_coef());
+  const float gamma = static_cast<float>(options_.gamma);
+  UpdateScratch& s = scratch_;
+  actor_input(batch.observations, batch.goals, s.actor_in);
+  actor_input(batch.next_observations, batch.goals, s.actor_in_next);
+
+  // TD target: y = r + gamma (1 - done) (min_i Q'_i(s', a') - alpha log pi(a'|s')), a' ~ pi(s').
+  sample_policy(actor_.forward(s.actor_in_next, s.actor_next_cache), &rng_, s.next_sample);
+  s.critic_in_next.resize(s.actor_in_next.rows() + A, B);
+  s.critic_in_next << s.actor_in_next, s.next_sample.action;
+  const Eigen::RowVectorXf q1_next = q1_target_.forward(s.critic_in_next, s.q1_target_cache);
+  const Eigen::RowVectorXf q2_next = q2_target_.forward(s.critic_in_next, s.q2_target_cache);
+  Eigen::RowVectorXf y(B);
+  const float clip_low = static_cast<float>(-1.0 / (1.0 - options_.gamma));
+  for (Eigen::Index b = 0; b < B; ++b) {
+    const float soft_next = std::min(q1_next[b], q2_next[b]) - alpha * s.next_sample.log_prob[b];
+    y[b] = static_cast<float>(batch.rewards[b]) + gamma * (1.0f - static_cast<float>(batch.terminals[b])) * soft_next;
+    if (options_.clip_target) y[b] = std::clamp(y[b], clip_low, 0.0f);
+  }
+
+  // Critic step: minimise 0.5 * mean (Q_i(s, a) - y)^2 for each critic.
+  s.critic_in.resize(s.actor_in.rows() + A, B);
+  s.critic_in << s.actor_in, batch.actions;
+  UpdateStats stats;
+  auto critic_step = [&](Mlp<float>& q, Adam<float>& optimizer, Mlp<float>::Cache& cache) {
+    const Eigen::RowVectorXf error = q.forward(s.critic_in, cache) - y;
+    stats.critic_loss += 0.5 * static_cast<double>(error.squaredNorm()) * inv_b;
+    stats.mean_q += 0.5 * static_cast<double>((error + y).mean());
+    q.zero_gradients();
+    q.backward(error * inv_b, cache, true, nullptr);
+    optimizer.step(q);
+  };
+  critic_step(q1_, q1_optimizer_, s.q1_cache);
+  critic_step(q2_, q2_optimizer_, s.q2_cache);
+
+  // Actor step: minimise mean(alpha log pi(a|s) - min_i Q_i(s, a)), a = tanh(mean + std * noise).
+  const Matrix& actor_out = actor_.forward(s.actor_in, s.actor_cache);
+  PolicySample& p = s.sample;
+  sample_policy(actor_out, &rng_, p);
+  s.critic_in_policy.resize(s.actor_in.rows() + A, B);
+  s.critic_in_policy << s.actor_in, p.action;
+  const Eigen::RowVectorXf q1_pi = q1_.forward(s.critic_in_policy, s.q1_policy_cache);
+  const Eigen::RowVectorXf q2_pi = q2_.forward(s.critic_in_policy, s.q2_policy_cache);
+  // dL/dQ = -1/B on whichever critic is the smaller for that sample.
+  Eigen::RowVectorXf grad_q1(B), grad_q2(B);
+  double actor_loss = 0;
+  for (Eigen::Index b = 0; b < B; ++b) {
+    const bool first = q1_pi[b] <= q2_pi[b];
+    grad_q1[b] = first ? -inv_b : 0.0f;
+    grad_q2[b] = first ? 0.0f : -inv_b;
+    actor_loss += alpha * p.log_prob[b] - std::min(q1_pi[b], q2_pi[b]);
+  }
+  stats.actor_loss = actor_loss * inv_b;
+  q1_.backward(grad_q1, s.q1_policy_cache, false, &s.input_gradient_1);
+  q2_.backward(grad_q2, s.q2_policy_cache, false, &s.input_gradient_2);
+  const Eigen::Index action_row = s.actor_in.rows();
+  const Matrix grad_action = s.input_gradient_1.middleRows(action_row, A) + s.input_gradient_2.middleRows(action_row, A);
+  // Through tanh: da/du = 1 - a^2; d(log pi)/du = 2 a (from -log(1 - tanh(u)^2)); u = mean + std * noise.
+  const Matrix grad_u = (grad_action.array() * (1.0f - p.action.array().square()) + (alpha * inv_b * 2.0f) * p.action.array()).matrix();
+  const float half_range = 0.5f * static_cast<float>(options_.log_std_max - options_.log_std_min);
+  // d(log pi)/d(log_std) = -1 with the noise held fixed; log_std = lo + half_range (tanh(pre) + 1).
+  const Matrix grad_log_std = (grad_u.array() * p.std.array() * p.noise.array() - alpha * inv_b).matrix();
+  const auto pre_log_std = actor_out.bottomRows(A).array().tanh();
+  Matrix grad_out(2 * A, B);
+  grad_out.topRows(A) = grad_u;
+  grad_out.bottomRows(A) = (grad_log_std.array() * half_range * (1.0f - pre_log_std.square())).matrix();
+  actor_.zero_gradients();
+  actor_.backward(grad_out, s.actor_cache, true, nullptr);
+  actor_optimizer_.step(actor_);
+
+  // Entropy step: minimise -log(alpha) * mean(log pi + target entropy).
+  if (options_.tune_entropy) {
+    const double mean_log_prob = static_cast<double>(p.log_prob.mean());
+    entropy_optimizer_.step(log_entropy_coef_, -(mean_log_prob + options_.target_entropy));
+  }
+  stats.entropy_coef = entropy_coef();
+  return stats;
+}
+
+void Sac::update_targets() {
+  const auto polyak = static_cast<float>(options_.polyak);
+  q1_.polyak_into(q1_target_, polyak);
+  q2_.polyak_into(q2_target_, polyak);
+}
+
+std::int64_t Sac::update_macs_per_sample() const {
+  const std::int64_t critic = q1_.forward_macs(), actor = actor_.forward_macs();
+  // Forward: the actor on s' and on s; six critic passes (two targets on s', the two critics on
+  // (s, a) and on (s, pi(s))). Backward: parameters and inputs (two products a layer) of the two
+  // critics on (s, a) and of the actor; inputs only of the two critics on (s, pi(s)).
+  return (2 + 2) * actor + (6 + 2 * 2 + 2) * critic;
+}
+
+void Sac::save_policy(ByteWriter& out) const {
+  out.put(dims_);
+  out.put<double>(options_.log_std_min);
+  out.put<double>(options_.log_std_max);
+  actor_.save(out);
+  observation_normalizer_.save(out);
+  goal_normalizer_.save(out);
+}
+
+void Sac::load_policy(ByteReader& in) {
+  const auto dims = in.get<SacDimensions>();
+  if (dims.observation != dims_.observation || dims.goal != dims_.goal || dims.action != dims_.action)
+    in.fail("a policy for other dimensions (observation " + std::to_string(dims.observation) + ", goal " +
+            std::to_string(dims.goal) + ", action " + std::to_string(dims.action) + ")");
+  options_.log_std_min = in.get<double>();
+  options_.log_std_max = in.get<double>();
+  Mlp<float> actor = Mlp<float>::load(in);
+  if (actor.sizes() != actor_.sizes()) in.fail("an actor of other layer sizes");
+  actor_ = std::move(actor);
+  observation_normalizer_.load(in);
+  goal_normalizer_.load(in);
+}
+
+void Sac::save(ByteWriter& out) const {
+  save_policy(out);
+  for (const Mlp<float>* q : {&q1_, &q2_, &q1_target_, &q2_target_, &q1_lagged_, &q2_lagged_}) q->save(out);
+  actor_optimizer_.save(out);
+  q1_optimizer_.save(out);
+  q2_optimizer_.save(out);
+  out.put(log_entropy_coef_);
+  out.put(entropy_optimizer_);
+  std::ostringstream rng;
+  rng << rng_;
+  out.put_string(rng.str());
+}
+
+void Sac::load(ByteReader& in) {
+  load_policy(in);
+  for (Mlp<float>* q : {&q1_, &q2_, &q1_target_, &q2_target_, &q1_lagged_, &q2_lagged_}) {
+    Mlp<float> loaded = Mlp<float>::load(in);
+    if (loaded.sizes() != q->sizes()) in.fail("a critic of other layer sizes");
+    *q = std::move(loaded);
+  }
+  actor_optimizer_.load(in);
+  q1_optimizer_.load(in);
+  q2_optimizer_.load(in);
+  log_entropy_coef_ = in.get<double>();
+  entropy_optimizer_ = in.get<ScalarAdam>();
+  std::istringstream rng(in.get_string());
+  rng >> rng_;
+  if (!rng) in.fail("an unreadable random generator state");
+}
+
+}  // namespace goalbench::learner

@@ -1,0 +1,522 @@
+// The training loop, in cycles as the HER baselines run it: every environment plays one episode
+// (in parallel threads), the episodes go into the replay buffer and the normalisers, then
+// updates_per_step x (steps collected) gradient updates, then one Polyak step of the targets.
+// Evaluations fall on cycle boundaries, each followed by a checkpoint.
+#include "goalbench/learner/trainer.hpp"
+
+#include "goalbench/learner/serialize.hpp"
+#include "goalbench/tasks/registry.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <thread>
+
+namespace goalbench::learner {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr char kCheckpointMagic[9] = "GBCKPT01";
+constexpr char kPolicyMagic[9] = "GBPOLICY";
+constexpr std::uint32_t kCheckpointVersion = 1;
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+// Independent streams per (run seed, purpose, index), whatever the thread that uses them.
+std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t purpose, std::uint64_t index) {
+  return splitmix64(splitmix64(splitmix64(seed) ^ purpose) ^ index);
+}
+constexpr std::uint64_t kResetStream = 1, kNoiseStream = 2, kAgentStream = 3, kSampleStream = 4;
+
+std::unique_ptr<tasks::Env> make_task_env(const TrainOptions& o) {
+  tasks::EnvOptions env_options;
+  env_options.backend = o.backend;
+  env_options.terminate_on_success = o.terminate_on_success;
+  return tasks::make_env(o.task, env_options);
+}
+
+SacDimensions dimensions_of(const tasks::TaskSpec& spec) { return {spec.observation_dim, spec.goal_dim, spec.action_dim}; }
+
+struct EpisodeOutcome {
+  Episode episode;
+  double ret = 0;
+  bool success = false;
+};
+
+// Plays one episode: the agent's sampled action (or its mean when `deterministic`) at each step.
+EpisodeOutcome play_episode(tasks::Env& env, const Sac& agent, std::uint64_t reset_seed, std::uint64_t noise_seed,
+                            bool deterministic) {
+  const tasks::TaskSpec& spec = env.spec();
+  std::mt19937_64 noise(noise_seed);
+  Sac::ActingScratch scratch;
+  EpisodeOutcome r;
+  Episode& e = r.episode;
+  const int T = spec.max_episode_steps;
+  e.observations.resize(T + 1, spec.observation_dim);
+  e.achieved_goals.resize(T + 1, spec.goal_dim);
+  e.goals.resize(T, spec.goal_dim);
+  e.actions.resize(T, spec.action_dim);
+  tasks::Observation obs = env.reset(reset_seed);
+  e.observations.row(0) = obs.observation.transpose();
+  e.achieved_goals.row(0) = obs.achieved_goal.transpose();
+  int t = 0;
+  while (t < T) {
+    const Eigen::MatrixXf a = agent.act(obs.observation.transpose(), obs.desired_goal.transpose(), deterministic, noise, scratch);
+    const tasks::Vector action = a.col(0).cast<double>();
+    e.goals.row(t) = env.desired_goal().transpose();
+    e.actions.row(t) = action.transpose();
+    const tasks::StepResult step = env.step(action);
+    obs = step.observation;
+    ++t;
+    e.observations.row(t) = obs.observation.transpose();
+    e.achieved_goals.row(t) = obs.achieved_goal.transpose();
+    r.ret += step.reward;
+    r.success = step.is_success;
+    if (step.terminated || step.truncated) break;
+  }
+  e.observations.conservativeResize(t + 1, Eigen::NoChange);
+  e.achieved_goals.conservativeResize(t + 1, Eigen::NoChange);
+  e.goals.conservativeResize(t, Eigen::NoChange);
+  e.actions.conservativeResize(t, Eigen::NoChange);
+  return r;
+}
+
+// Runs f(i) for i in [0, n) on `threads` threads, each taking a fixed stride of indices.
+template <typename F>
+void parallel_for(int n, int threads, F&& f) {
+  threads = std::max(1, std::min(threads, n));
+  if (threads == 1) {
+    for (int i = 0; i < n; ++i) f(i);
+    return;
+  }
+  std::vector<std::exception_ptr> errors(threads);
+  std::vector<std::thread> pool;
+  for (int w = 0; w < threads; ++w)
+    pool.emplace_back([&, w] {
+      try {
+        for (int i = w; i < n; i += threads) f(i);
+      } catch (...) {
+        errors[w] = std::current_exception();
+      }
+    });
+  for (auto& th : pool) th.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+std::string format_duration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const auto s = static_cast<long long>(seconds + 0.5);
+  std::ostringstream out;
+  out << s / 3600 << ':' << std::setw(2) << std::setfill('0') << (s / 60) % 60 << ':' << std::setw(2) << s % 60;
+  return out.str();
+}
+
+std::string csv_row(const EvalRow& r) {
+  std::ostringstream out;
+  out << std::setprecision(10) << r.env_steps << ',' << r.updates << ',' << r.wall_seconds << ',' << r.success_rate << ','
+      << r.mean_return << ',' << r.critic_loss << ',' << r.actor_loss << ',' << r.entropy_coef << ',' << r.env_steps_per_s
+      << ',' << r.updates_per_s << ',' << r.episodes << ',' << r.train_success_rate << '\n';
+  return out.str();
+}
+
+template <typename T>
+T field(const nlohmann::json& j, const char* name, const std::string& where) {
+  if (!j.contains(name)) throw std::runtime_error(where + ": missing field '" + name + "'");
+  try {
+    return j.at(name).get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw std::runtime_error(where + ": field '" + std::string(name) + "' has the wrong type");
+  }
+}
+
+}  // namespace
+
+const char* metrics_header() {
+  return "env_steps,updates,wall_seconds,success_rate,mean_return,critic_loss,actor_loss,entropy_coef,env_steps_per_s,"
+         "updates_per_s,episodes,train_success_rate\n";
+}
+
+nlohmann::json to_json(const TrainOptions& o) {
+  nlohmann::json sac = {{"hidden", o.sac.hidden},
+                        {"actor_learning_rate", o.sac.actor_learning_rate},
+                        {"critic_learning_rate", o.sac.critic_learning_rate},
+                        {"entropy_learning_rate", o.sac.entropy_learning_rate},
+                        {"gamma", o.sac.gamma},
+                        {"polyak", o.sac.polyak},
+                        {"initial_entropy_coef", o.sac.initial_entropy_coef},
+                        {"tune_entropy", o.sac.tune_entropy},
+                        {"target_entropy", o.sac.target_entropy_set ? nlohmann::json(o.sac.target_entropy) : nlohmann::json()},
+                        {"clip_target", o.sac.clip_target},
+                        {"log_std_min", o.sac.log_std_min},
+                        {"log_std_max", o.sac.log_std_max},
+                        {"init", o.sac.init == Init::Xavier ? "xavier" : "he"}};
+  return {{"algorithm", o.her ? "sac+her" : "sac"},
+          {"task", o.task},
+          {"backend", o.backend},
+          {"her", o.her},
+          {"her_k", o.her_k},
+          {"steps", o.steps},
+          {"seed", o.seed},
+          {"envs", o.envs},
+          {"updates_per_step", o.updates_per_step},
+          {"batch_size", o.batch_size},
+          {"buffer_capacity", o.buffer_capacity},
+          {"eval_every", o.eval_every},
+          {"eval_episodes", o.eval_episodes},
+          {"eval_seed", o.eval_seed},
+          {"terminate_on_success", o.terminate_on_success ? nlohmann::json(*o.terminate_on_success) : nlohmann::json()},
+          {"checkpoint_buffer", o.checkpoint_buffer},
+          {"sac", sac}};
+}
+
+TrainOptions train_options_from_json(const nlohmann::json& j) {
+  const std::string where = "config.json";
+  TrainOptions o;
+  o.task = field<std::string>(j, "task", where);
+  o.backend = field<std::string>(j, "backend", where);
+  o.her = field<bool>(j, "her", where);
+  o.her_k = field<double>(j, "her_k", where);
+  o.steps = field<std::int64_t>(j, "steps", where);
+  o.seed = field<std::uint64_t>(j, "seed", where);
+  o.envs = field<int>(j, "envs", where);
+  o.updates_per_step = field<double>(j, "updates_per_step", where);
+  o.batch_size = field<int>(j, "batch_size", where);
+  o.buffer_capacity = field<std::int64_t>(j, "buffer_capacity", where);
+  o.eval_every = field<std::int64_t>(j, "eval_every", where);
+  o.eval_episodes = field<int>(j, "eval_episodes", where);
+  o.eval_seed = field<std::uint64_t>(j, "eval_seed", where);
+  if (j.contains("terminate_on_success") && !j["terminate_on_success"].is_null())
+    o.terminate_on_success = field<bool>(j, "terminate_on_success", where);
+  o.checkpoint_buffer = field<bool>(j, "checkpoint_buffer", where);
+  const auto sac = field<nlohmann::json>(j, "sac", where);
+  const std::string sw = where + " sac";
+  o.sac.hidden = field<std::vector<int>>(sac, "hidden", sw);
+  o.sac.actor_learning_rate = field<double>(sac, "actor_learning_rate", sw);
+  o.sac.critic_learning_rate = field<double>(sac, "critic_learning_rate", sw);
+  o.sac.entropy_learning_rate = field<double>(sac, "entropy_learning_rate", sw);
+  o.sac.gamma = field<double>(sac, "gamma", sw);
+  o.gamma_set = true;  // the file's gamma is the one the run used
+  o.sac.polyak = field<double>(sac, "polyak", sw);
+  o.sac.initial_entropy_coef = field<double>(sac, "initial_entropy_coef", sw);
+  o.sac.tune_entropy = field<bool>(sac, "tune_entropy", sw);
+  if (sac.contains("target_entropy") && !sac["target_entropy"].is_null()) {
+    o.sac.target_entropy = field<double>(sac, "target_entropy", sw);
+    o.sac.target_entropy_set = true;
+  }
+  o.sac.clip_target = field<bool>(sac, "clip_target", sw);
+  o.sac.log_std_min = field<double>(sac, "log_std_min", sw);
+  o.sac.log_std_max = field<double>(sac, "log_std_max", sw);
+  const auto init = field<std::string>(sac, "init", sw);
+  if (init != "xavier" && init != "he") throw std::runtime_error(sw + ": field 'init' is '" + init + "', expected xavier or he");
+  o.sac.init = init == "xavier" ? Init::Xavier : Init::He;
+  return o;
+}
+
+TrainOptions read_run_config(const std::string& run_dir) {
+  const std::string path = (fs::path(run_dir) / "config.json").string();
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("'" + run_dir + "' is not a run directory: cannot read " + path);
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path + ": not valid JSON (" + e.what() + ")");
+  }
+  try {
+    return train_options_from_json(j);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+}
+
+struct Trainer::Collected {
+  std::vector<EpisodeOutcome> outcomes;
+};
+
+Trainer::Trainer(TrainOptions options, std::string out_dir) : Trainer(std::move(options), std::move(out_dir), false) {}
+
+Trainer::Trainer(TrainOptions options, std::string out_dir, bool resuming) : options_(std::move(options)), dir_(std::move(out_dir)) {
+  const TrainOptions& o = options_;
+  if (o.steps <= 0) throw std::invalid_argument("--steps must be positive");
+  if (o.envs <= 0) throw std::invalid_argument("--envs must be positive");
+  if (!(o.updates_per_step >= 0) || !std::isfinite(o.updates_per_step)) throw std::invalid_argument("--updates-per-step must be >= 0");
+  if (o.batch_size <= 0) throw std::invalid_argument("--batch-size must be positive");
+  if (o.eval_every <= 0) throw std::invalid_argument("--eval-every must be positive");
+  if (o.eval_episodes <= 0) throw std::invalid_argument("--eval-episodes must be positive");
+  if (!(o.her_k > 0)) throw std::invalid_argument("the HER k must be positive");
+  for (int i = 0; i < o.envs; ++i) envs_.push_back(make_task_env(o));
+  reward_env_ = make_task_env(o);
+  spec_ = envs_.front()->spec();
+  terminate_on_success_ = envs_.front()->terminate_on_success();
+  if (!o.gamma_set) options_.sac.gamma = 1.0 - 1.0 / spec_.max_episode_steps;
+  options_.gamma_set = true;
+  agent_ = std::make_unique<Sac>(dimensions_of(spec_), options_.sac, derive_seed(o.seed, kAgentStream, 0));
+  buffer_ = std::make_unique<ReplayBuffer>(
+      ReplayBuffer::Dimensions{spec_.observation_dim, spec_.goal_dim, spec_.action_dim, spec_.max_episode_steps},
+      std::max<std::int64_t>(o.buffer_capacity, spec_.max_episode_steps));
+  sample_rng_.seed(derive_seed(o.seed, kSampleStream, 0));
+  next_eval_at_ = o.eval_every;
+  if (resuming) return;
+  const fs::path dir(dir_);
+  if (fs::exists(dir / "config.json"))
+    throw std::runtime_error("'" + dir_ + "' already holds a run (config.json); resume it with --resume or choose another --out");
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create run directory '" + dir_ + "': " + ec.message());
+  write_text_file_atomically((dir / "config.json").string(), to_json(options_).dump(2) + "\n");
+  write_text_file_atomically((dir / "metrics.csv").string(), metrics_header());
+}
+
+Trainer::~Trainer() = default;
+
+std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, std::optional<std::int64_t> steps) {
+  TrainOptions o = read_run_config(run_dir);
+  if (steps) o.steps = *steps;
+  std::unique_ptr<Trainer> t(new Trainer(o, run_dir, true));
+  const fs::path dir(run_dir);
+  const std::string checkpoint = (dir / "checkpoint.bin").string();
+  const std::string metrics = (dir / "metrics.csv").string();
+  if (fs::exists(checkpoint)) t->load_checkpoint(checkpoint);  // throws before anything is written
+  // Rows past the checkpoint were written after it (a kill between the two): they are dropped and
+  // the resumed run writes them again, so no row is lost or repeated.
+  std::ifstream in(metrics);
+  if (!in && !t->rows_.empty()) throw std::runtime_error("cannot read " + metrics + " to resume");
+  std::string header, line;
+  std::getline(in, header);
+  std::size_t kept = 0;
+  while (kept < t->rows_.size() && std::getline(in, line)) ++kept;
+  if (kept < t->rows_.size())
+    throw std::runtime_error(metrics + " has " + std::to_string(kept) + " rows but " + checkpoint + " records " +
+                             std::to_string(t->rows_.size()) + "; the run directory was changed by hand");
+  std::string text = metrics_header();
+  for (const EvalRow& r : t->rows_) text += csv_row(r);
+  write_text_file_atomically(metrics, text);
+  if (steps) write_text_file_atomically((dir / "config.json").string(), to_json(t->options_).dump(2) + "\n");
+  return t;
+}
+
+void Trainer::collect_cycle(Collected& out) {
+  const int K = static_cast<int>(envs_.size());
+  out.outcomes.resize(K);
+  const std::int64_t first = episodes_;
+  parallel_for(K, K, [&](int k) {
+    const auto e = static_cast<std::uint64_t>(first + k);
+    out.outcomes[k] = play_episode(*envs_[k], *agent_, derive_seed(options_.seed, kResetStream, e),
+                                   derive_seed(options_.seed, kNoiseStream, e), false);
+  });
+}
+
+EvalRow Trainer::evaluate() {
+  const int M = options_.eval_episodes;
+  std::vector<EpisodeOutcome> results(M);
+  const int K = static_cast<int>(envs_.size());
+  parallel_for(K, K, [&](int k) {
+    for (int i = k; i < M; i += K)
+      results[i] = play_episode(*envs_[k], *agent_, options_.eval_seed + static_cast<std::uint64_t>(i), 0, true);
+  });
+  EvalRow row;
+  for (const auto& r : results) {
+    row.success_rate += r.success ? 1.0 : 0.0;
+    row.mean_return += r.ret;
+  }
+  row.success_rate /= M;
+  row.mean_return /= M;
+  return row;
+}
+
+void Trainer::append_metrics_row(const EvalRow& row) {
+  const std::string path = (fs::path(dir_) / "metrics.csv").string();
+  std::ofstream out(path, std::ios::app);
+  out << csv_row(row);
+  out.flush();
+  if (!out) throw std::runtime_error("error appending to " + path);
+}
+
+void Trainer::run(std::ostream* progress, bool live) {
+  const auto start = std::chrono::steady_clock::now();
+  auto wall = [&] { return wall_offset_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  const double future_p = options_.her ? 1.0 - 1.0 / (1.0 + options_.her_k) : 0.0;
+  double last_wall = wall(), last_print = -1;
+  std::int64_t last_steps = env_steps_, last_updates = updates_;
+  Collected collected;
+  std::ostringstream status;
+  auto show = [&](bool force) {
+    if (!progress || !live) return;
+    const double now = wall();
+    if (!force && now - last_print < 0.5) return;
+    last_print = now;
+    const double rate = (env_steps_ - last_steps) / std::max(1e-9, now - last_wall);
+    std::ostringstream line;
+    line << '\r' << spec_.id << "  steps " << env_steps_ << '/' << options_.steps << "  " << std::fixed << std::setprecision(0)
+         << rate << " steps/s  success " << std::setprecision(2) << (rows_.empty() ? 0.0 : rows_.back().success_rate)
+         << "  left " << format_duration((options_.steps - env_steps_) / std::max(1e-9, rate)) << "   ";
+    *progress << line.str() << std::flush;
+  };
+
+  while (env_steps_ < options_.steps) {
+    collect_cycle(collected);
+    std::int64_t cycle_steps = 0;
+    for (const EpisodeOutcome& r : collected.outcomes) {
+      buffer_->store(r.episode);
+      cycle_steps += r.episode.length();
+      train_successes_ += r.success ? 1 : 0;
+      ++train_episodes_;
+    }
+    episodes_ += static_cast<std::int64_t>(collected.outcomes.size());
+    env_steps_ += cycle_steps;
+    // Normaliser statistics from relabelled samples of the new episodes (as the HER baselines do).
+    buffer_->sample(static_cast<int>(cycle_steps), future_p, sample_rng_, *reward_env_, terminate_on_success_, batch_,
+                    static_cast<int>(collected.outcomes.size()));
+    agent_->observation_normalizer().update(batch_.observations.transpose().cast<double>());
+    agent_->goal_normalizer().update(batch_.goals);
+
+    updates_due_ += options_.updates_per_step * static_cast<double>(cycle_steps);
+    const auto n = static_cast<std::int64_t>(std::floor(updates_due_));
+    updates_due_ -= static_cast<double>(n);
+    if (buffer_->transitions() >= options_.batch_size && n > 0) {
+      for (std::int64_t u = 0; u < n; ++u) {
+        buffer_->sample(options_.batch_size, future_p, sample_rng_, *reward_env_, terminate_on_success_, batch_);
+        const UpdateStats s = agent_->update(batch_);
+        loss_critic_ += s.critic_loss;
+        loss_actor_ += s.actor_loss;
+        ++loss_count_;
+      }
+      updates_ += n;
+      agent_->update_targets();
+    }
+    show(false);
+
+    if (env_steps_ >= next_eval_at_ || env_steps_ >= options_.steps) {
+      while (next_eval_at_ <= env_steps_) next_eval_at_ += options_.eval_every;
+      EvalRow row = evaluate();
+      const double now = wall();
+      row.env_steps = env_steps_;
+      row.updates = updates_;
+      row.episodes = episodes_;
+      row.wall_seconds = now;
+      row.critic_loss = loss_count_ ? loss_critic_ / loss_count_ : 0.0;
+      row.actor_loss = loss_count_ ? loss_actor_ / loss_count_ : 0.0;
+      row.entropy_coef = agent_->entropy_coef();
+      row.env_steps_per_s = (env_steps_ - last_steps) / std::max(1e-9, now - last_wall);
+      row.updates_per_s = (updates_ - last_updates) / std::max(1e-9, now - last_wall);
+      row.train_success_rate = train_episodes_ ? static_cast<double>(train_successes_) / train_episodes_ : 0.0;
+      loss_critic_ = loss_actor_ = 0;
+      loss_count_ = train_successes_ = train_episodes_ = 0;
+      last_wall = now;
+      last_steps = env_steps_;
+      last_updates = updates_;
+      rows_.push_back(row);
+      append_metrics_row(row);
+      write_checkpoint(now);
+      if (progress && !live)
+        *progress << spec_.id << "  steps " << env_steps_ << "  updates " << updates_ << "  success " << row.success_rate
+                  << "  " << std::fixed << std::setprecision(0) << row.env_steps_per_s << " steps/s  "
+                  << row.updates_per_s << " updates/s  " << std::setprecision(1) << now << " s" << std::defaultfloat
+                  << std::setprecision(6) << '\n';
+      show(true);
+    }
+  }
+  if (progress && live) *progress << '\n';
+}
+
+void Trainer::write_checkpoint(double wall_seconds) const {
+  ByteWriter out;
+  out.put<std::uint32_t>(kCheckpointVersion);
+  out.put_string(to_json(options_).dump());
+  out.put<std::int64_t>(env_steps_);
+  out.put<std::int64_t>(updates_);
+  out.put<std::int64_t>(episodes_);
+  out.put<std::int64_t>(next_eval_at_);
+  out.put<double>(updates_due_);
+  out.put<double>(wall_seconds);
+  out.put<std::uint64_t>(rows_.size());
+  for (const EvalRow& r : rows_) out.put(r);
+  std::ostringstream rng;
+  rng << sample_rng_;
+  out.put_string(rng.str());
+  agent_->save(out);
+  out.put<std::uint8_t>(options_.checkpoint_buffer ? 1 : 0);
+  if (options_.checkpoint_buffer) buffer_->save(out);
+  const fs::path dir(dir_);
+  write_checked_file((dir / "checkpoint.bin").string(), kCheckpointMagic, out.bytes());
+  ByteWriter policy;
+  agent_->save_policy(policy);
+  write_checked_file((dir / "policy.bin").string(), kPolicyMagic, policy.bytes());
+}
+
+void Trainer::load_checkpoint(const std::string& path) {
+  const std::vector<unsigned char> bytes = read_checked_file(path, kCheckpointMagic);
+  ByteReader in(bytes.data(), bytes.size(), path);
+  if (in.get<std::uint32_t>() != kCheckpointVersion) in.fail("an unknown checkpoint version");
+  nlohmann::json saved;
+  try {
+    saved = nlohmann::json::parse(in.get_string());
+  } catch (const nlohmann::json::exception&) {
+    in.fail("an unreadable configuration");
+  }
+  // The configuration must be the run's own, apart from the total steps a resume may change.
+  nlohmann::json now = to_json(options_);
+  saved.erase("steps");
+  now.erase("steps");
+  if (saved != now) in.fail("a checkpoint of another configuration than config.json");
+  env_steps_ = in.get<std::int64_t>();
+  updates_ = in.get<std::int64_t>();
+  episodes_ = in.get<std::int64_t>();
+  next_eval_at_ = in.get<std::int64_t>();
+  updates_due_ = in.get<double>();
+  wall_offset_ = in.get<double>();
+  const auto n = in.get<std::uint64_t>();
+  if (n > in.remaining() / sizeof(EvalRow)) in.fail("more metrics rows than the file holds");
+  rows_.resize(n);
+  for (auto& r : rows_) r = in.get<EvalRow>();
+  std::istringstream rng(in.get_string());
+  rng >> sample_rng_;
+  if (!rng) in.fail("an unreadable random generator state");
+  agent_->load(in);
+  if (in.get<std::uint8_t>()) buffer_->load(in);
+  if (in.remaining() != 0) in.fail(std::to_string(in.remaining()) + " unexpected trailing bytes");
+}
+
+namespace {
+
+class TrainedPolicy final : public tasks::Policy {
+ public:
+  explicit TrainedPolicy(std::unique_ptr<Sac> agent) : agent_(std::move(agent)) {}
+  tasks::Vector act(const tasks::Observation& o) override {
+    const Eigen::MatrixXf a = agent_->act(o.observation.transpose(), o.desired_goal.transpose(), true, rng_, scratch_);
+    return a.col(0).cast<double>();
+  }
+
+ private:
+  std::unique_ptr<Sac> agent_;
+  std::mt19937_64 rng_;
+  Sac::ActingScratch scratch_;
+};
+
+}  // namespace
+
+std::unique_ptr<tasks::Policy> load_policy(const std::string& run_dir, const tasks::TaskSpec& spec) {
+  const TrainOptions o = read_run_config(run_dir);
+  if (o.task != spec.id)
+    throw std::runtime_error("the policy in '" + run_dir + "' was trained on " + o.task + ", not on " + spec.id);
+  const std::string path = (fs::path(run_dir) / "policy.bin").string();
+  if (!fs::exists(path)) throw std::runtime_error("'" + run_dir + "' has no trained policy yet (" + path + " is missing)");
+  const std::vector<unsigned char> bytes = read_checked_file(path, kPolicyMagic);
+  ByteReader in(bytes.data(), bytes.size(), path);
+  auto agent = std::make_unique<Sac>(dimensions_of(spec), o.sac, 0);
+  agent->load_policy(in);
+  if (in.remaining() != 0) in.fail(std::to_string(in.remaining()) + " unexpected trailing bytes");
+  return std::make_unique<TrainedPolicy>(std::move(agent));
+}
+
+}  // namespace goalbench::learner

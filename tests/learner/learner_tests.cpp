@@ -1,0 +1,478 @@
+// The learner's parts: the MLP's gradients, Adam, the normaliser, the HER replay buffer, SAC's
+// checkpoint round trip.
+#include "goalbench/learner/mlp.hpp"
+#include "goalbench/learner/normalizer.hpp"
+#include "goalbench/learner/replay_buffer.hpp"
+#include "goalbench/learner/sac.hpp"
+#include "goalbench/learner/serialize.hpp"
+#include "goalbench/tasks/registry.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+
+namespace goalbench::learner {
+namespace {
+
+using MatrixD = Mlp<double>::Matrix;
+
+// L = sum(weights .* output): dL/d(output) = weights.
+double weighted_output(const Mlp<double>& net, const MatrixD& x, const MatrixD& weights) {
+  Mlp<double>::Cache cache;
+  return net.forward(x, cache).cwiseProduct(weights).sum();
+}
+
+TEST(Mlp, BackwardMatchesNumericalGradients) {
+  std::mt19937_64 rng(7);
+  Mlp<double> net({5, 7, 6, 3}, rng, Init::He);
+  std::normal_distribution<double> normal;
+  const MatrixD x = MatrixD::NullaryExpr(5, 4, [&] { return normal(rng); });
+  const MatrixD w = MatrixD::NullaryExpr(3, 4, [&] { return normal(rng); });
+  Mlp<double>::Cache cache;
+  net.forward(x, cache);
+  net.zero_gradients();
+  MatrixD input_gradient(5, 4);
+  net.backward(w, cache, true, &input_gradient);
+
+  const double h = 1e-6;
+  auto check = [&](double& parameter, double analytic, const std::string& what) {
+    const double saved = parameter;
+    parameter = saved + h;
+    const double up = weighted_output(net, x, w);
+    parameter = saved - h;
+    const double down = weighted_output(net, x, w);
+    parameter = saved;
+    const double numeric = (up - down) / (2 * h);
+    EXPECT_NEAR(analytic, numeric, 1e-6 * std::max(1.0, std::abs(numeric))) << what;
+  };
+  for (int l = 0; l < net.layers(); ++l) {
+    for (Eigen::Index i = 0; i < net.weights()[l].size(); ++i)
+      check(net.weights()[l].data()[i], net.weight_gradients()[l].data()[i], "weight " + std::to_string(l));
+    for (Eigen::Index i = 0; i < net.biases()[l].size(); ++i)
+      check(net.biases()[l][i], net.bias_gradients()[l][i], "bias " + std::to_string(l));
+  }
+  MatrixD x_perturbed = x;
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    const double saved = x_perturbed.data()[i];
+    x_perturbed.data()[i] = saved + h;
+    const double up = weighted_output(net, x_perturbed, w);
+    x_perturbed.data()[i] = saved - h;
+    const double down = weighted_output(net, x_perturbed, w);
+    x_perturbed.data()[i] = saved;
+    EXPECT_NEAR(input_gradient.data()[i], (up - down) / (2 * h), 1e-6) << "input " << i;
+  }
+}
+
+TEST(Mlp, GradientsAccumulateUntilZeroed) {
+  std::mt19937_64 rng(1);
+  Mlp<double> net({2, 4, 1}, rng);
+  const MatrixD x = MatrixD::Random(2, 3), g = MatrixD::Ones(1, 3);
+  Mlp<double>::Cache cache;
+  net.forward(x, cache);
+  net.zero_gradients();
+  net.backward(g, cache, true, nullptr);
+  const MatrixD once = net.weight_gradients()[0];
+  net.backward(g, cache, true, nullptr);
+  EXPECT_TRUE(net.weight_gradients()[0].isApprox(2 * once));
+  net.zero_gradients();
+  EXPECT_EQ(net.weight_gradients()[0].norm(), 0.0);
+}
+
+TEST(Mlp, XavierWeightsStayWithinTheGlorotLimit) {
+  std::mt19937_64 rng(3);
+  Mlp<float> net({100, 300, 1}, rng, Init::Xavier);
+  const float limit = std::sqrt(6.0f / 400.0f);
+  EXPECT_LE(net.weights()[0].cwiseAbs().maxCoeff(), limit);
+  EXPECT_GT(net.weights()[0].cwiseAbs().maxCoeff(), 0.9f * limit);
+  EXPECT_EQ(net.biases()[0].norm(), 0.0f);
+}
+
+TEST(Adam, FirstStepMovesEveryParameterByTheLearningRate) {
+  std::mt19937_64 rng(5);
+  Mlp<double> net({3, 4, 2}, rng);
+  const Mlp<double> before = net;
+  Mlp<double>::Cache cache;
+  net.forward(MatrixD::Random(3, 8), cache);
+  net.zero_gradients();
+  net.backward(MatrixD::Random(2, 8), cache, true, nullptr);
+  Adam<double> adam(net, {0.01});
+  adam.step(net);
+  // With bias correction the first step is lr * g / (|g| + eps): lr against the gradient's sign.
+  for (int l = 0; l < net.layers(); ++l)
+    for (Eigen::Index i = 0; i < net.weights()[l].size(); ++i) {
+      const double g = net.weight_gradients()[l].data()[i];
+      if (std::abs(g) < 1e-6) continue;
+      EXPECT_NEAR(net.weights()[l].data()[i] - before.weights()[l].data()[i], -0.01 * (g > 0 ? 1 : -1), 1e-7);
+    }
+}
+
+TEST(Adam, FitsALinearMap) {
+  std::mt19937_64 rng(11);
+  Mlp<float> net({4, 32, 2}, rng);
+  Adam<float> adam(net, {3e-3});
+  const Eigen::MatrixXf A = Eigen::MatrixXf::Random(2, 4);
+  Mlp<float>::Cache cache;
+  float loss = 0;
+  for (int step = 0; step < 3000; ++step) {
+    const Eigen::MatrixXf x = Eigen::MatrixXf::Random(4, 64);
+    const Eigen::MatrixXf error = net.forward(x, cache) - A * x;
+    loss = error.squaredNorm() / 64;
+    net.zero_gradients();
+    net.backward(error * (2.0f / 64), cache, true, nullptr);
+    adam.step(net);
+  }
+  EXPECT_LT(loss, 1e-3);
+}
+
+TEST(Mlp, SaveAndLoadRoundTrip) {
+  std::mt19937_64 rng(2);
+  const Mlp<float> net({6, 8, 8, 2}, rng);
+  ByteWriter w;
+  net.save(w);
+  ByteReader r(w.bytes().data(), w.bytes().size(), "test record");
+  const Mlp<float> loaded = Mlp<float>::load(r);
+  const Eigen::MatrixXf x = Eigen::MatrixXf::Random(6, 5);
+  Mlp<float>::Cache a, b;
+  EXPECT_EQ(net.forward(x, a), loaded.forward(x, b));
+  // A record cut short is refused with the record's name.
+  ByteReader short_reader(w.bytes().data(), w.bytes().size() - 3, "net.bin");
+  try {
+    Mlp<float>::load(short_reader);
+    FAIL() << "a truncated network loaded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("net.bin"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Normalizer, TracksMeanAndStandardDeviation) {
+  Normalizer n(2);
+  RowMatrix samples(4, 2);
+  samples << 1, 10, 2, 10, 3, 10, 4, 10;
+  n.update(samples);
+  EXPECT_DOUBLE_EQ(n.mean()[0], 2.5);
+  EXPECT_DOUBLE_EQ(n.mean()[1], 10.0);
+  EXPECT_NEAR(n.standard_deviation()[0], std::sqrt(1.25), 1e-12);
+  EXPECT_DOUBLE_EQ(n.standard_deviation()[1], 0.01);  // the floor, for a constant input
+  Eigen::MatrixXf out(2, 1);
+  Eigen::MatrixXd x(2, 1);
+  x << 4, 10.001;
+  n.normalize(x, out);
+  EXPECT_NEAR(out(0, 0), 1.5 / std::sqrt(1.25), 1e-6);
+  EXPECT_NEAR(out(1, 0), 0.1, 1e-4);
+  x << 1e6, -1e6;  // clipped raw to +-200, then the normalised value to +-5
+  n.normalize(x, out);
+  EXPECT_FLOAT_EQ(out(0, 0), 5.0f);
+  EXPECT_FLOAT_EQ(out(1, 0), -5.0f);
+}
+
+TEST(Normalizer, ClipsRawSamplesBeforeCounting) {
+  Normalizer n(1);
+  RowMatrix samples(2, 1);
+  samples << 1000, -1000;
+  n.update(samples);
+  EXPECT_DOUBLE_EQ(n.mean()[0], 0.0);
+  EXPECT_DOUBLE_EQ(n.standard_deviation()[0], 200.0);
+}
+
+// A FetchReach episode of random actions whose goal is replaced at step `switch_at`; the goals in
+// force at each step are recorded independently of the buffer.
+struct RecordedEpisode {
+  Episode episode;
+  std::vector<tasks::Vector> goal_in_force;
+};
+
+RecordedEpisode play_with_goal_switch(tasks::Env& env, std::uint64_t seed, int switch_at) {
+  RecordedEpisode r;
+  const int T = env.spec().max_episode_steps;
+  Episode& e = r.episode;
+  e.observations.resize(T + 1, env.spec().observation_dim);
+  e.achieved_goals.resize(T + 1, env.spec().goal_dim);
+  e.goals.resize(T, env.spec().goal_dim);
+  e.actions.resize(T, env.spec().action_dim);
+  auto policy = tasks::make_random_policy(env.spec().action_dim);
+  policy->reset(seed);
+  tasks::Observation o = env.reset(seed);
+  e.observations.row(0) = o.observation.transpose();
+  e.achieved_goals.row(0) = o.achieved_goal.transpose();
+  for (int t = 0; t < T; ++t) {
+    if (t == switch_at) env.set_goal(env.sample_goal(env.rng()));
+    r.goal_in_force.push_back(env.desired_goal());
+    e.goals.row(t) = env.desired_goal().transpose();
+    const tasks::Vector a = policy->act(o);
+    e.actions.row(t) = a.transpose();
+    o = env.step(a).observation;
+    e.observations.row(t + 1) = o.observation.transpose();
+    e.achieved_goals.row(t + 1) = o.achieved_goal.transpose();
+  }
+  return r;
+}
+
+ReplayBuffer::Dimensions dims_of(const tasks::TaskSpec& s) {
+  return {s.observation_dim, s.goal_dim, s.action_dim, s.max_episode_steps};
+}
+
+class HerBuffer : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    env = tasks::make_env("FetchReach-v1");
+    for (int i = 0; i < 3; ++i) episodes.push_back(play_with_goal_switch(*env, 100 + i, 20));
+  }
+  std::unique_ptr<tasks::Env> env;
+  std::vector<RecordedEpisode> episodes;
+};
+
+// Which stored episode a sampled transition came from: the one whose o_{t+1} matches (every reset
+// of FetchReach starts from the same o_0; the random actions make the episodes differ after it).
+int episode_of(const std::vector<RecordedEpisode>& episodes, const TransitionBatch& b, int i) {
+  for (std::size_t k = 0; k < episodes.size(); ++k) {
+    const int t = b.steps[i];
+    const Eigen::VectorXf o = episodes[k].episode.observations.row(t + 1).transpose().cast<float>();
+    if (o == b.next_observations.col(i)) return static_cast<int>(k);
+  }
+  return -1;
+}
+
+TEST_F(HerBuffer, StoresTheGoalInForceWhenEachActionWasTaken) {
+  ReplayBuffer buffer(dims_of(env->spec()), 1000);
+  for (const auto& e : episodes) buffer.store(e.episode);
+  std::mt19937_64 rng(1);
+  TransitionBatch batch;
+  buffer.sample(2000, 0.0, rng, *env, false, batch);
+  int before = 0, after = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const int k = episode_of(episodes, batch, i);
+    ASSERT_GE(k, 0);
+    const int t = batch.steps[i];
+    EXPECT_EQ(batch.goals.row(i).transpose(), episodes[k].goal_in_force[t]) << "t " << t;
+    (t < 20 ? before : after)++;
+    EXPECT_FALSE(batch.relabelled[i]);
+  }
+  EXPECT_GT(before, 0);
+  EXPECT_GT(after, 0);
+  EXPECT_NE(episodes[0].goal_in_force[19], episodes[0].goal_in_force[20]);  // the switch happened
+}
+
+TEST_F(HerBuffer, RelabelsOnlyWithFutureAchievedGoalsOfTheSameEpisode) {
+  ReplayBuffer buffer(dims_of(env->spec()), 1000);
+  for (const auto& e : episodes) buffer.store(e.episode);
+  std::mt19937_64 rng(2);
+  TransitionBatch batch;
+  const int n = 4000;
+  buffer.sample(n, 0.8, rng, *env, false, batch);
+  int relabelled = 0;
+  for (int i = 0; i < n; ++i) {
+    if (!batch.relabelled[i]) continue;
+    ++relabelled;
+    const int k = episode_of(episodes, batch, i);
+    ASSERT_GE(k, 0);
+    const int t = batch.steps[i];
+    const Episode& e = episodes[k].episode;
+    bool future = false;
+    for (int f = t + 1; f <= e.length(); ++f) future |= e.achieved_goals.row(f) == batch.goals.row(i);
+    EXPECT_TRUE(future) << "transition t " << t << " of episode " << k << " got a goal that is no later achieved goal";
+  }
+  EXPECT_NEAR(static_cast<double>(relabelled) / n, 0.8, 0.03);
+  // Rewards are the task's own, for whatever goal each transition carries.
+  EXPECT_EQ(batch.rewards, env->compute_reward(batch.next_achieved_goals, batch.goals));
+  EXPECT_GT((batch.rewards.array() == 0.0).count(), 0);  // relabelling to ag_{t+1} itself succeeds
+  EXPECT_EQ(batch.terminals.sum(), 0.0);                    // FetchReach-v1 does not end on success
+}
+
+TEST_F(HerBuffer, RecomputesTerminationForRelabelledGoalsWhenEpisodesEndOnSuccess) {
+  ReplayBuffer buffer(dims_of(env->spec()), 1000);
+  for (const auto& e : episodes) buffer.store(e.episode);
+  std::mt19937_64 rng(3);
+  TransitionBatch batch;
+  buffer.sample(1000, 0.8, rng, *env, true, batch);
+  EXPECT_EQ(batch.terminals, Eigen::VectorXd((batch.rewards.array() == 0.0).cast<double>()));
+  EXPECT_GT(batch.terminals.sum(), 0.0);
+}
+
+TEST_F(HerBuffer, OverwritesTheOldestEpisodeWhenFull) {
+  const int T = env->spec().max_episode_steps;
+  ReplayBuffer buffer(dims_of(env->spec()), 2 * T);
+  for (const auto& e : episodes) buffer.store(e.episode);
+  EXPECT_EQ(buffer.episodes(), 2);
+  EXPECT_EQ(buffer.transitions(), 2 * T);
+  std::mt19937_64 rng(4);
+  TransitionBatch batch;
+  buffer.sample(500, 0.0, rng, *env, false, batch);
+  std::map<int, int> seen;
+  for (int i = 0; i < 500; ++i) seen[episode_of(episodes, batch, i)]++;
+  EXPECT_EQ(seen.count(0), 0u) << "the first episode was overwritten";
+  EXPECT_GT(seen[1], 0);
+  EXPECT_GT(seen[2], 0);
+  // recent_episodes = 1: only the newest.
+  buffer.sample(200, 0.0, rng, *env, false, batch, 1);
+  for (int i = 0; i < 200; ++i) EXPECT_EQ(episode_of(episodes, batch, i), 2);
+}
+
+TEST_F(HerBuffer, RoundTripsThroughSaveAndLoad) {
+  ReplayBuffer buffer(dims_of(env->spec()), 1000);
+  for (const auto& e : episodes) buffer.store(e.episode);
+  ByteWriter w;
+  buffer.save(w);
+  ReplayBuffer loaded(dims_of(env->spec()), 1000);
+  ByteReader r(w.bytes().data(), w.bytes().size(), "buffer");
+  loaded.load(r);
+  EXPECT_EQ(loaded.transitions(), buffer.transitions());
+  std::mt19937_64 rng_a(9), rng_b(9);
+  TransitionBatch a, b;
+  buffer.sample(300, 0.8, rng_a, *env, false, a);
+  loaded.sample(300, 0.8, rng_b, *env, false, b);
+  EXPECT_EQ(a.observations, b.observations);
+  EXPECT_EQ(a.goals, b.goals);
+  EXPECT_EQ(a.rewards, b.rewards);
+  // Then both go on the same way after new episodes (the ring position came back too).
+  buffer.store(episodes[0].episode);
+  loaded.store(episodes[0].episode);
+  buffer.sample(300, 0.8, rng_a, *env, false, a);
+  loaded.sample(300, 0.8, rng_b, *env, false, b);
+  EXPECT_EQ(a.next_observations, b.next_observations);
+}
+
+TEST(ReplayBuffer, RefusesEpisodesOfTheWrongShape) {
+  ReplayBuffer buffer({4, 2, 1, 10}, 100);
+  Episode e;
+  e.observations = RowMatrix::Zero(4, 4);
+  e.achieved_goals = RowMatrix::Zero(4, 2);
+  e.goals = RowMatrix::Zero(3, 3);  // goal of 3, buffer of 2
+  e.actions = RowMatrix::Zero(3, 1);
+  EXPECT_THROW(buffer.store(e), std::invalid_argument);
+}
+
+TEST(Sac, CheckpointRoundTripGivesTheSameActionsAndUpdates) {
+  const SacDimensions dims{6, 3, 2};
+  SacOptions options;
+  options.hidden = {32, 32};
+  Sac a(dims, options, 1);
+  std::mt19937_64 rng(5);
+  TransitionBatch batch;
+  const int B = 16;
+  batch.observations = Eigen::MatrixXf::Random(6, B);
+  batch.next_observations = Eigen::MatrixXf::Random(6, B);
+  batch.actions = Eigen::MatrixXf::Random(2, B);
+  batch.goals = RowMatrix::Random(B, 3);
+  batch.rewards = -Eigen::VectorXd::Ones(B);
+  batch.terminals = Eigen::VectorXd::Zero(B);
+  a.goal_normalizer().update(batch.goals);
+  for (int i = 0; i < 5; ++i) a.update(batch);
+  a.update_targets();
+
+  ByteWriter w;
+  a.save(w);
+  Sac b(dims, options, 99);  // another initialisation, overwritten by the load
+  ByteReader r(w.bytes().data(), w.bytes().size(), "agent");
+  b.load(r);
+  EXPECT_EQ(r.remaining(), 0u);
+  const RowMatrix obs = RowMatrix::Random(4, 6), goals = RowMatrix::Random(4, 3);
+  Sac::ActingScratch sa, sb;
+  std::mt19937_64 ra(1), rb(1);
+  EXPECT_EQ(a.act(obs, goals, true, ra, sa), b.act(obs, goals, true, rb, sb));
+  EXPECT_EQ(a.act(obs, goals, false, ra, sa), b.act(obs, goals, false, rb, sb));
+  EXPECT_EQ(a.value(obs, goals, ValueSource::Target), b.value(obs, goals, ValueSource::Target));
+  const UpdateStats ua = a.update(batch), ub = b.update(batch);
+  EXPECT_EQ(ua.critic_loss, ub.critic_loss);
+  EXPECT_EQ(ua.actor_loss, ub.actor_loss);
+  EXPECT_EQ(a.act(obs, goals, true, ra, sa), b.act(obs, goals, true, rb, sb));
+}
+
+TEST(Sac, ActionsAreInRangeAndTheMeanIsDeterministic) {
+  Sac agent({5, 2, 3}, {}, 4);
+  const RowMatrix obs = RowMatrix::Random(50, 5) * 100, goals = RowMatrix::Random(50, 2);
+  Sac::ActingScratch s;
+  std::mt19937_64 rng(1);
+  const Eigen::MatrixXf sampled = agent.act(obs, goals, false, rng, s);
+  EXPECT_LE(sampled.cwiseAbs().maxCoeff(), 1.0f);
+  EXPECT_EQ(agent.act(obs, goals, true, rng, s), agent.act(obs, goals, true, rng, s));
+}
+
+TEST(Sac, LaggedValueFollowsTheTargetOnlyWhenSynced) {
+  const SacDimensions dims{4, 2, 2};
+  SacOptions options;
+  options.hidden = {16};
+  options.polyak = 0.5;
+  // V reads the critics at the current actor's mean action; a frozen actor isolates the critics.
+  options.actor_learning_rate = 1e-30;
+  Sac agent(dims, options, 3);
+  TransitionBatch batch;
+  const int B = 8;
+  batch.observations = Eigen::MatrixXf::Random(4, B);
+  batch.next_observations = Eigen::MatrixXf::Random(4, B);
+  batch.actions = Eigen::MatrixXf::Random(2, B);
+  batch.goals = RowMatrix::Random(B, 2);
+  batch.rewards = -Eigen::VectorXd::Ones(B);
+  batch.terminals = Eigen::VectorXd::Zero(B);
+  const RowMatrix obs = RowMatrix::Random(5, 4), goals = RowMatrix::Random(5, 2);
+  const Eigen::VectorXf lagged0 = agent.value(obs, goals, ValueSource::Lagged);
+  for (int i = 0; i < 20; ++i) agent.update(batch);
+  agent.update_targets();
+  EXPECT_NE(agent.value(obs, goals, ValueSource::Target), lagged0);
+  EXPECT_EQ(agent.value(obs, goals, ValueSource::Lagged), lagged0);
+  agent.sync_lagged();
+  EXPECT_EQ(agent.value(obs, goals, ValueSource::Lagged), agent.value(obs, goals, ValueSource::Target));
+}
+
+TEST(Sac, CriticsLearnAConstantReturn) {
+  // Every transition has reward -1 and no termination: Q = -1 / (1 - gamma) at the fixed point.
+  const SacDimensions dims{3, 2, 1};
+  SacOptions options;
+  options.hidden = {64, 64};
+  options.gamma = 0.5;
+  options.polyak = 0.0;
+  options.tune_entropy = false;
+  options.initial_entropy_coef = 1e-8;  // no entropy bonus: the plain Bellman fixed point
+  Sac agent(dims, options, 8);
+  TransitionBatch batch;
+  const int B = 64;
+  batch.rewards = -Eigen::VectorXd::Ones(B);
+  batch.terminals = Eigen::VectorXd::Zero(B);
+  for (int i = 0; i < 600; ++i) {
+    batch.observations = Eigen::MatrixXf::Random(3, B);
+    batch.next_observations = Eigen::MatrixXf::Random(3, B);
+    batch.actions = Eigen::MatrixXf::Random(1, B);
+    batch.goals = RowMatrix::Random(B, 2);
+    agent.update(batch);
+    agent.update_targets();
+  }
+  const Eigen::VectorXf v = agent.value(RowMatrix::Random(20, 3), RowMatrix::Random(20, 2), ValueSource::Online);
+  EXPECT_NEAR(v.mean(), -2.0, 0.1);
+}
+
+TEST(CheckedFile, RefusesTruncatedAndCorruptFiles) {
+  const std::string path = ::testing::TempDir() + "/checked.bin";
+  const char magic[9] = "GBTEST01";
+  std::vector<unsigned char> payload(1000);
+  for (std::size_t i = 0; i < payload.size(); ++i) payload[i] = static_cast<unsigned char>(i * 7);
+  write_checked_file(path, magic, payload);
+  EXPECT_EQ(read_checked_file(path, magic), payload);
+  auto expect_refused = [&](const std::string& needle) {
+    try {
+      read_checked_file(path, magic);
+      FAIL() << "accepted a bad file";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  {
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(500);
+    f.put('x');
+  }
+  expect_refused("checksum");
+  write_checked_file(path, magic, payload);
+  std::filesystem::resize_file(path, 700);
+  expect_refused("truncated");
+  const char other[9] = "GBOTHER1";
+  write_checked_file(path, other, payload);
+  expect_refused("magic");
+}
+
+}  // namespace
+}  // namespace goalbench::learner

@@ -1,0 +1,207 @@
+// Training runs: determinism, the run directory, checkpoints, resume, and learning FetchReach.
+#include "goalbench/learner/trainer.hpp"
+#include "goalbench/tasks/registry.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace goalbench::learner {
+namespace {
+namespace fs = std::filesystem;
+
+std::string fresh_dir(const std::string& name) {
+  const fs::path p = fs::path(::testing::TempDir()) / ("goalbench_trainer_" + name);
+  fs::remove_all(p);
+  return p.string();
+}
+
+// A small, fast configuration on FetchReach.
+TrainOptions small_run(std::int64_t steps) {
+  TrainOptions o;
+  o.task = "FetchReach-v1";
+  o.steps = steps;
+  o.seed = 3;
+  o.envs = 2;
+  o.batch_size = 64;
+  o.eval_every = 200;
+  o.eval_episodes = 4;
+  o.sac.hidden = {64, 64};
+  return o;
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::vector<std::string>> csv(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream s(line);
+    std::string cell;
+    while (std::getline(s, cell, ',')) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+// Every column but the wall-clock ones (wall_seconds, env_steps_per_s, updates_per_s).
+std::vector<std::vector<std::string>> without_timing(std::vector<std::vector<std::string>> rows) {
+  for (auto& r : rows) {
+    if (r.size() < 10) continue;
+    r.erase(r.begin() + 8, r.begin() + 10);
+    r.erase(r.begin() + 2);
+  }
+  return rows;
+}
+
+TEST(Trainer, WritesTheRunDirectory) {
+  const std::string dir = fresh_dir("layout");
+  Trainer t(small_run(400), dir);
+  t.run();
+  for (const char* f : {"config.json", "metrics.csv", "checkpoint.bin", "policy.bin"})
+    EXPECT_TRUE(fs::is_regular_file(fs::path(dir) / f)) << f;
+  const auto rows = csv(fs::path(dir) / "metrics.csv");
+  ASSERT_EQ(rows.size(), 3u);  // header + evaluations at 200 and 400 steps
+  EXPECT_EQ(rows[0][0], "env_steps");
+  EXPECT_EQ(rows[0][3], "success_rate");
+  EXPECT_EQ(rows[1][0], "200");
+  EXPECT_EQ(rows[2][0], "400");
+  // config.json holds every option and repeats the run.
+  const TrainOptions read = read_run_config(dir);
+  EXPECT_EQ(to_json(read), to_json(t.options()));
+  EXPECT_DOUBLE_EQ(read.sac.gamma, 0.98);  // 1 - 1/50 for a 50-step task
+  for (const auto& f : fs::directory_iterator(dir))
+    EXPECT_EQ(f.path().string().find(".tmp"), std::string::npos) << f.path();
+}
+
+TEST(Trainer, SameSeedGivesTheSameMetrics) {
+  const std::string a = fresh_dir("same_a"), b = fresh_dir("same_b");
+  Trainer(small_run(400), a).run();
+  Trainer(small_run(400), b).run();
+  EXPECT_EQ(without_timing(csv(fs::path(a) / "metrics.csv")), without_timing(csv(fs::path(b) / "metrics.csv")));
+  EXPECT_EQ(read_file(fs::path(a) / "policy.bin"), read_file(fs::path(b) / "policy.bin"));
+}
+
+TEST(Trainer, RefusesToOverwriteARun) {
+  const std::string dir = fresh_dir("overwrite");
+  Trainer(small_run(200), dir).run();
+  const std::string metrics = read_file(fs::path(dir) / "metrics.csv");
+  EXPECT_THROW(Trainer(small_run(200), dir), std::runtime_error);
+  EXPECT_EQ(read_file(fs::path(dir) / "metrics.csv"), metrics);
+}
+
+TEST(Trainer, ResumeContinuesAKilledRunExactly) {
+  const std::string whole = fresh_dir("whole"), resumed = fresh_dir("resumed");
+  Trainer(small_run(600), whole).run();
+  Trainer(small_run(400), resumed).run();
+  // A kill after a metrics row was appended but before its checkpoint: the row is on disk, the
+  // checkpoint is the one before it.
+  {
+    std::ofstream extra(fs::path(resumed) / "metrics.csv", std::ios::app);
+    extra << "600,999,1,0.5,-1,0,0,0,0,0,0,0\n";
+  }
+  auto t = Trainer::resume(resumed, 600);
+  EXPECT_EQ(t->env_steps(), 400);
+  t->run();
+  const auto a = without_timing(csv(fs::path(whole) / "metrics.csv"));
+  const auto b = without_timing(csv(fs::path(resumed) / "metrics.csv"));
+  ASSERT_EQ(b.size(), 4u) << "no row lost or repeated";
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(read_file(fs::path(whole) / "policy.bin"), read_file(fs::path(resumed) / "policy.bin"));
+  EXPECT_EQ(read_run_config(resumed).steps, 600);
+}
+
+TEST(Trainer, RefusesACorruptCheckpointAndLeavesTheRunIntact) {
+  const std::string dir = fresh_dir("corrupt");
+  Trainer(small_run(200), dir).run();
+  const fs::path checkpoint = fs::path(dir) / "checkpoint.bin";
+  auto snapshot = [&] {
+    std::map<std::string, std::string> files;
+    for (const auto& f : fs::directory_iterator(dir)) files[f.path().filename().string()] = read_file(f.path());
+    return files;
+  };
+  auto expect_refused = [&](const std::string& problem) {
+    const auto before = snapshot();
+    try {
+      Trainer::resume(dir, 400);
+      FAIL() << "resumed from a bad checkpoint";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(checkpoint.string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(snapshot(), before) << "the run directory changed";
+  };
+  const std::string good = read_file(checkpoint);
+  {
+    std::string bad = good;
+    bad[bad.size() / 2] ^= 0x5a;
+    std::ofstream(checkpoint, std::ios::binary) << bad;
+  }
+  expect_refused("checksum");
+  std::ofstream(checkpoint, std::ios::binary) << good.substr(0, good.size() / 3);
+  expect_refused("truncated");
+}
+
+TEST(Trainer, ResumeRefusesAnEditedConfiguration) {
+  const std::string dir = fresh_dir("edited");
+  Trainer(small_run(200), dir).run();
+  nlohmann::json j = to_json(read_run_config(dir));
+  j["batch_size"] = 32;
+  std::ofstream(fs::path(dir) / "config.json") << j.dump(2);
+  try {
+    Trainer::resume(dir);
+    FAIL() << "resumed with another configuration";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("another configuration"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Trainer, TrainedPolicyLoadsForItsTaskOnly) {
+  const std::string dir = fresh_dir("policy");
+  Trainer t(small_run(200), dir);
+  t.run();
+  const auto env = tasks::make_env("FetchReach-v1");
+  const auto policy = load_policy(dir, env->spec());
+  const tasks::Observation o = env->reset(5);
+  const tasks::Vector a = policy->act(o);
+  ASSERT_EQ(a.size(), 4);
+  EXPECT_LE(a.cwiseAbs().maxCoeff(), 1.0);
+  EXPECT_EQ(policy->act(o), a);  // deterministic
+  // The same as the agent's mean action.
+  Sac::ActingScratch s;
+  std::mt19937_64 rng;
+  EXPECT_EQ(a, t.agent().act(o.observation.transpose(), o.desired_goal.transpose(), true, rng, s).col(0).cast<double>());
+  const auto push = tasks::make_env("FetchPush-v1");
+  EXPECT_THROW(load_policy(dir, push->spec()), std::runtime_error);
+  fs::remove(fs::path(dir) / "policy.bin");
+  EXPECT_THROW(load_policy(dir, env->spec()), std::runtime_error);
+}
+
+// The learning test the issue asks for: SAC+HER with the default configuration reaches 0.9
+// evaluation success on FetchReach-v1 within 10,000 environment steps.
+TEST(Trainer, SacHerLearnsFetchReachWithin10kSteps) {
+  TrainOptions o;
+  o.task = "FetchReach-v1";
+  o.steps = 10000;
+  o.seed = 1;
+  const std::string dir = fresh_dir("learn_reach");
+  Trainer t(o, dir);
+  t.run();
+  double best = 0;
+  for (const EvalRow& r : t.rows()) best = std::max(best, r.success_rate);
+  EXPECT_GE(best, 0.9);
+  EXPECT_GE(t.rows().back().success_rate, 0.9);
+}
+
+}  // namespace
+}  // namespace goalbench::learner
