@@ -19,6 +19,7 @@ target_compile_definitions(goalbench_reference
 if(GOALBENCH_BENCH)
   find_package(benchmark REQUIRED)
   # Env steps of our tasks beside MuJoCo stepping the reference MJCF, in one binary and one run.
-  add_executable(goalbench_microbench physics_step_bench.cpp)
-  target_link_libraries(goalbench_microbench PRIVATE goalbench_tasks goalbench_reference benchmark::benchmark)
+  # And one SAC update, serial and with the twin critics in parallel.
+  add_executable(goalbench_microbench physics_step_bench.cpp learner_bench.cpp)
+  target_link_libraries(goalbench_microbench PRIVATE goalbench_tasks goalbench_learner goalbench_reference benchmark::benchmark)
 endif()

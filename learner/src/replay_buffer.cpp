@@ -61,6 +61,7 @@ void ReplayBuffer::sample(int batch_size, double future_p, std::mt19937_64& rng,
   out.next_achieved_goals.resize(batch_size, dims_.goal);
   out.relabelled.resize(batch_size);
   out.steps.resize(batch_size);
+  out.episodes.resize(batch_size);
   std::uniform_int_distribution<int> pick_slot(0, pool - 1), pick_step(0, T - 1);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int b = 0; b < batch_size; ++b) {
@@ -81,6 +82,7 @@ void ReplayBuffer::sample(int batch_size, double future_p, std::mt19937_64& rng,
     const bool relabel = future_p > 0 && unit(rng) < future_p;
     out.relabelled[b] = relabel;
     out.steps[b] = t;
+    out.episodes[b] = s;
     if (relabel) {
       // HER "future": the achieved goal of a state t' in t+1 .. L of the same episode.
       const int future = std::uniform_int_distribution<int>(t + 1, lengths_[s])(rng);

@@ -3,6 +3,7 @@
 #include "goalbench/learner/sac.hpp"
 
 #include "goalbench/learner/serialize.hpp"
+#include "work_pair.hpp"
 
 #include <malloc.h>
 
@@ -40,6 +41,8 @@ inline float log_one_minus_tanh2(float u) {
 }
 
 }  // namespace
+
+Sac::~Sac() = default;
 
 Sac::Sac(SacDimensions dims, SacOptions options, std::uint64_t seed)
     : dims_(dims), options_(std::move(options)), rng_(seed) {
@@ -113,33 +116,61 @@ Sac::Matrix Sac::act(const RowMatrix& observations, const RowMatrix& goals, bool
   return sample.action;
 }
 
-Eigen::VectorXf Sac::min_q(const Mlp<float>& q1, const Mlp<float>& q2, const Matrix& actor_in) const {
+Sac::Matrix Sac::mean_actions(const Eigen::Ref<const Matrix>& observations, const RowMatrix& goals) const {
+  Matrix in;
+  actor_input(observations, goals, in);
   Mlp<float>::Cache cache;
-  PolicySample mean_action;
-  sample_policy(actor_.forward(actor_in, cache), nullptr, mean_action);
-  Matrix critic_in(actor_in.rows() + dims_.action, actor_in.cols());
-  critic_in << actor_in, mean_action.action;
-  const Eigen::RowVectorXf v1 = q1.forward(critic_in, cache);
-  const Eigen::RowVectorXf v2 = q2.forward(critic_in, cache);
+  PolicySample mean;
+  sample_policy(actor_.forward(in, cache), nullptr, mean);
+  return mean.action;
+}
+
+Eigen::VectorXf Sac::min_q(ValueSource source, const Matrix& critic_in) const {
+  const Mlp<float>* q1 = &q1_;
+  const Mlp<float>* q2 = &q2_;
+  if (source == ValueSource::Target) q1 = &q1_target_, q2 = &q2_target_;
+  if (source == ValueSource::Lagged) q1 = &q1_lagged_, q2 = &q2_lagged_;
+  Mlp<float>::Cache cache;
+  const Eigen::RowVectorXf v1 = q1->forward(critic_in, cache);
+  const Eigen::RowVectorXf v2 = q2->forward(critic_in, cache);
   return v1.cwiseMin(v2).transpose();
 }
 
-Eigen::VectorXf Sac::value(const RowMatrix& observations, const RowMatrix& goals, ValueSource source) const {
+std::pair<Eigen::VectorXf, Eigen::VectorXf> Sac::values(const RowMatrix& observations, const RowMatrix& goals,
+                                                        ValueSource first, ValueSource second) const {
   if (observations.cols() != dims_.observation || goals.cols() != dims_.goal || observations.rows() != goals.rows())
     throw std::invalid_argument("value(): observations and goals do not match the agent's dimensions");
+  const Matrix obs = observations.transpose().cast<float>();
   Matrix in;
-  actor_input(observations.transpose().cast<float>(), goals, in);
-  switch (source) {
-    case ValueSource::Online: return min_q(q1_, q2_, in);
-    case ValueSource::Target: return min_q(q1_target_, q2_target_, in);
-    case ValueSource::Lagged: return min_q(q1_lagged_, q2_lagged_, in);
-  }
-  throw std::logic_error("unknown value source");
+  actor_input(obs, goals, in);
+  Mlp<float>::Cache cache;
+  PolicySample mean;
+  sample_policy(actor_.forward(in, cache), nullptr, mean);
+  Matrix critic_in(in.rows() + dims_.action, in.cols());
+  critic_in << in, mean.action;
+  Eigen::VectorXf a = min_q(first, critic_in);
+  Eigen::VectorXf b = second == first ? a : min_q(second, critic_in);
+  return {std::move(a), std::move(b)};
 }
 
-void Sac::sync_lagged() {
-  q1_lagged_ = q1_target_;
-  q2_lagged_ = q2_target_;
+Eigen::VectorXf Sac::value(const RowMatrix& observations, const RowMatrix& goals, ValueSource source) const {
+  return values(observations, goals, source, source).first;
+}
+
+void Sac::sync_lagged(ValueSource from) {
+  if (from == ValueSource::Lagged) throw std::invalid_argument("the lagged critics sync from the target or online ones");
+  q1_lagged_ = from == ValueSource::Target ? q1_target_ : q1_;
+  q2_lagged_ = from == ValueSource::Target ? q2_target_ : q2_;
+}
+
+void Sac::both(const std::function<void()>& first, const std::function<void()>& second) {
+  if (!options_.parallel_critics) {
+    first();
+    second();
+    return;
+  }
+  if (!pair_) pair_ = std::make_unique<WorkPair>();
+  pair_->run(first, second);
 }
 
 UpdateStats Sac::update(const TransitionBatch& batch) {
@@ -156,8 +187,10 @@ UpdateStats Sac::update(const TransitionBatch& batch) {
   sample_policy(actor_.forward(s.actor_in_next, s.actor_next_cache), &rng_, s.next_sample);
   s.critic_in_next.resize(s.actor_in_next.rows() + A, B);
   s.critic_in_next << s.actor_in_next, s.next_sample.action;
-  const Eigen::RowVectorXf q1_next = q1_target_.forward(s.critic_in_next, s.q1_target_cache);
-  const Eigen::RowVectorXf q2_next = q2_target_.forward(s.critic_in_next, s.q2_target_cache);
+  both([&] { q1_target_.forward(s.critic_in_next, s.q1_target_cache); },
+       [&] { q2_target_.forward(s.critic_in_next, s.q2_target_cache); });
+  const auto q1_next = s.q1_target_cache.activations.back().row(0);
+  const auto q2_next = s.q2_target_cache.activations.back().row(0);
   Eigen::RowVectorXf y(B);
   const float clip_low = static_cast<float>(-1.0 / (1.0 - options_.gamma));
   for (Eigen::Index b = 0; b < B; ++b) {
@@ -170,16 +203,17 @@ UpdateStats Sac::update(const TransitionBatch& batch) {
   s.critic_in.resize(s.actor_in.rows() + A, B);
   s.critic_in << s.actor_in, batch.actions;
   UpdateStats stats;
-  auto critic_step = [&](Mlp<float>& q, Adam<float>& optimizer, Mlp<float>::Cache& cache) {
+  double squared_error[2] = {0, 0};
+  auto critic_step = [&](Mlp<float>& q, Adam<float>& optimizer, Mlp<float>::Cache& cache, double& squared) {
     const Eigen::RowVectorXf error = q.forward(s.critic_in, cache) - y;
-    stats.critic_loss += 0.5 * static_cast<double>(error.squaredNorm()) * inv_b;
-    stats.mean_q += 0.5 * static_cast<double>((error + y).mean());
+    squared = static_cast<double>(error.squaredNorm());
     q.zero_gradients();
     q.backward(error * inv_b, cache, true, nullptr);
     optimizer.step(q);
   };
-  critic_step(q1_, q1_optimizer_, s.q1_cache);
-  critic_step(q2_, q2_optimizer_, s.q2_cache);
+  both([&] { critic_step(q1_, q1_optimizer_, s.q1_cache, squared_error[0]); },
+       [&] { critic_step(q2_, q2_optimizer_, s.q2_cache, squared_error[1]); });
+  stats.critic_loss = 0.5 * (squared_error[0] + squared_error[1]) * inv_b;
 
   // Actor step: minimise mean(alpha log pi(a|s) - min_i Q_i(s, a)), a = tanh(mean + std * noise).
   const Matrix& actor_out = actor_.forward(s.actor_in, s.actor_cache);
@@ -187,8 +221,10 @@ UpdateStats Sac::update(const TransitionBatch& batch) {
   sample_policy(actor_out, &rng_, p);
   s.critic_in_policy.resize(s.actor_in.rows() + A, B);
   s.critic_in_policy << s.actor_in, p.action;
-  const Eigen::RowVectorXf q1_pi = q1_.forward(s.critic_in_policy, s.q1_policy_cache);
-  const Eigen::RowVectorXf q2_pi = q2_.forward(s.critic_in_policy, s.q2_policy_cache);
+  both([&] { q1_.forward(s.critic_in_policy, s.q1_policy_cache); },
+       [&] { q2_.forward(s.critic_in_policy, s.q2_policy_cache); });
+  const auto q1_pi = s.q1_policy_cache.activations.back().row(0);
+  const auto q2_pi = s.q2_policy_cache.activations.back().row(0);
   // dL/dQ = -1/B on whichever critic is the smaller for that sample.
   Eigen::RowVectorXf grad_q1(B), grad_q2(B);
   double actor_loss = 0;
@@ -199,8 +235,8 @@ UpdateStats Sac::update(const TransitionBatch& batch) {
     actor_loss += alpha * p.log_prob[b] - std::min(q1_pi[b], q2_pi[b]);
   }
   stats.actor_loss = actor_loss * inv_b;
-  q1_.backward(grad_q1, s.q1_policy_cache, false, &s.input_gradient_1);
-  q2_.backward(grad_q2, s.q2_policy_cache, false, &s.input_gradient_2);
+  both([&] { q1_.backward(grad_q1, s.q1_policy_cache, false, &s.input_gradient_1); },
+       [&] { q2_.backward(grad_q2, s.q2_policy_cache, false, &s.input_gradient_2); });
   const Eigen::Index action_row = s.actor_in.rows();
   const Matrix grad_action = s.input_gradient_1.middleRows(action_row, A) + s.input_gradient_2.middleRows(action_row, A);
   // Through tanh: da/du = 1 - a^2; d(log pi)/du = 2 a (from -log(1 - tanh(u)^2)); u = mean + std * noise.

@@ -35,7 +35,7 @@ std::uint64_t splitmix64(std::uint64_t x) {
 std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t purpose, std::uint64_t index) {
   return splitmix64(splitmix64(splitmix64(seed) ^ purpose) ^ index);
 }
-constexpr std::uint64_t kResetStream = 1, kNoiseStream = 2, kAgentStream = 3, kSampleStream = 4;
+constexpr std::uint64_t kResetStream = 1, kNoiseStream = 2, kAgentStream = 3, kSampleStream = 4, kGoalStream = 5;
 
 std::unique_ptr<tasks::Env> make_task_env(const TrainOptions& o) {
   tasks::EnvOptions env_options;
@@ -50,13 +50,33 @@ struct EpisodeOutcome {
   Episode episode;
   double ret = 0;
   bool success = false;
+  GoalStatistics goals;
 };
 
+// Applies a selector's decision and counts it.
+void apply_decision(tasks::Env& env, const GoalDecision& d, const tasks::Vector& start, GoalStatistics& stats) {
+  if (d.resample_step) ++stats.resample_steps;
+  if (std::isfinite(d.mean_candidate_score)) {
+    stats.candidate_score += d.mean_candidate_score;
+    ++stats.scored;
+  }
+  if (!d.goal) return;
+  if (d.resample_step) ++stats.switches;
+  if (std::isfinite(d.chosen_score)) {
+    stats.chosen_score += d.chosen_score;
+    ++stats.chosen;
+  }
+  env.set_goal(*d.goal);
+  stats.distance += (*d.goal - start).norm();
+  ++stats.goals;
+}
+
 // Plays one episode: the agent's sampled action (or its mean when `deterministic`) at each step.
+// With a selector, the goals are its choices, from the reset state and from each state reached.
 EpisodeOutcome play_episode(tasks::Env& env, const Sac& agent, std::uint64_t reset_seed, std::uint64_t noise_seed,
-                            bool deterministic) {
+                            bool deterministic, const GoalSelector* selector = nullptr, std::uint64_t goal_seed = 0) {
   const tasks::TaskSpec& spec = env.spec();
-  std::mt19937_64 noise(noise_seed);
+  std::mt19937_64 noise(noise_seed), goal_rng(goal_seed);
   Sac::ActingScratch scratch;
   EpisodeOutcome r;
   Episode& e = r.episode;
@@ -66,6 +86,20 @@ EpisodeOutcome play_episode(tasks::Env& env, const Sac& agent, std::uint64_t res
   e.goals.resize(T, spec.goal_dim);
   e.actions.resize(T, spec.action_dim);
   tasks::Observation obs = env.reset(reset_seed);
+  const tasks::Vector start = obs.achieved_goal;
+  auto consult = [&](int t) {
+    const auto began = std::chrono::steady_clock::now();
+    const GoalDecision d = selector->choose(env, obs, t, goal_rng);
+    r.goals.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+    apply_decision(env, d, start, r.goals);
+    if (d.goal) obs = env.observe();
+  };
+  if (selector) {
+    consult(0);
+  } else if (!deterministic) {
+    r.goals.distance += (env.desired_goal() - start).norm();
+    ++r.goals.goals;
+  }
   e.observations.row(0) = obs.observation.transpose();
   e.achieved_goals.row(0) = obs.achieved_goal.transpose();
   int t = 0;
@@ -82,6 +116,7 @@ EpisodeOutcome play_episode(tasks::Env& env, const Sac& agent, std::uint64_t res
     r.ret += step.reward;
     r.success = step.is_success;
     if (step.terminated || step.truncated) break;
+    if (selector) consult(t);
   }
   e.observations.conservativeResize(t + 1, Eigen::NoChange);
   e.achieved_goals.conservativeResize(t + 1, Eigen::NoChange);
@@ -125,7 +160,9 @@ std::string csv_row(const EvalRow& r) {
   std::ostringstream out;
   out << std::setprecision(10) << r.env_steps << ',' << r.updates << ',' << r.wall_seconds << ',' << r.success_rate << ','
       << r.mean_return << ',' << r.critic_loss << ',' << r.actor_loss << ',' << r.entropy_coef << ',' << r.env_steps_per_s
-      << ',' << r.updates_per_s << ',' << r.episodes << ',' << r.train_success_rate << '\n';
+      << ',' << r.updates_per_s << ',' << r.episodes << ',' << r.train_success_rate << ',' << r.goal_score << ','
+      << r.switch_fraction << ',' << r.candidate_score << ',' << r.goal_distance_from_start << ','
+      << r.goal_selection_seconds << '\n';
   return out.str();
 }
 
@@ -141,9 +178,22 @@ T field(const nlohmann::json& j, const char* name, const std::string& where) {
 
 }  // namespace
 
+void GoalStatistics::add(const GoalStatistics& o) {
+  chosen_score += o.chosen_score;
+  candidate_score += o.candidate_score;
+  distance += o.distance;
+  seconds += o.seconds;
+  chosen += o.chosen;
+  scored += o.scored;
+  resample_steps += o.resample_steps;
+  switches += o.switches;
+  goals += o.goals;
+}
+
 const char* metrics_header() {
   return "env_steps,updates,wall_seconds,success_rate,mean_return,critic_loss,actor_loss,entropy_coef,env_steps_per_s,"
-         "updates_per_s,episodes,train_success_rate\n";
+         "updates_per_s,episodes,train_success_rate,goal_score,switch_fraction,candidate_score,goal_distance_from_start,"
+         "goal_selection_seconds\n";
 }
 
 nlohmann::json to_json(const TrainOptions& o) {
@@ -159,7 +209,8 @@ nlohmann::json to_json(const TrainOptions& o) {
                         {"clip_target", o.sac.clip_target},
                         {"log_std_min", o.sac.log_std_min},
                         {"log_std_max", o.sac.log_std_max},
-                        {"init", o.sac.init == Init::Xavier ? "xavier" : "he"}};
+                        {"init", o.sac.init == Init::Xavier ? "xavier" : "he"},
+                        {"parallel_critics", o.sac.parallel_critics}};
   return {{"algorithm", o.her ? "sac+her" : "sac"},
           {"task", o.task},
           {"backend", o.backend},
@@ -176,6 +227,7 @@ nlohmann::json to_json(const TrainOptions& o) {
           {"eval_seed", o.eval_seed},
           {"terminate_on_success", o.terminate_on_success ? nlohmann::json(*o.terminate_on_success) : nlohmann::json()},
           {"checkpoint_buffer", o.checkpoint_buffer},
+          {"curriculum", o.curriculum},
           {"sac", sac}};
 }
 
@@ -198,6 +250,7 @@ TrainOptions train_options_from_json(const nlohmann::json& j) {
   if (j.contains("terminate_on_success") && !j["terminate_on_success"].is_null())
     o.terminate_on_success = field<bool>(j, "terminate_on_success", where);
   o.checkpoint_buffer = field<bool>(j, "checkpoint_buffer", where);
+  if (j.contains("curriculum")) o.curriculum = j["curriculum"];
   const auto sac = field<nlohmann::json>(j, "sac", where);
   const std::string sw = where + " sac";
   o.sac.hidden = field<std::vector<int>>(sac, "hidden", sw);
@@ -219,6 +272,7 @@ TrainOptions train_options_from_json(const nlohmann::json& j) {
   const auto init = field<std::string>(sac, "init", sw);
   if (init != "xavier" && init != "he") throw std::runtime_error(sw + ": field 'init' is '" + init + "', expected xavier or he");
   o.sac.init = init == "xavier" ? Init::Xavier : Init::He;
+  o.sac.parallel_critics = field<bool>(sac, "parallel_critics", sw);
   return o;
 }
 
@@ -243,9 +297,11 @@ struct Trainer::Collected {
   std::vector<EpisodeOutcome> outcomes;
 };
 
-Trainer::Trainer(TrainOptions options, std::string out_dir) : Trainer(std::move(options), std::move(out_dir), false) {}
+Trainer::Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFactory& selectors)
+    : Trainer(std::move(options), std::move(out_dir), selectors, false) {}
 
-Trainer::Trainer(TrainOptions options, std::string out_dir, bool resuming) : options_(std::move(options)), dir_(std::move(out_dir)) {
+Trainer::Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFactory& selectors, bool resuming)
+    : options_(std::move(options)), dir_(std::move(out_dir)) {
   const TrainOptions& o = options_;
   if (o.steps <= 0) throw std::invalid_argument("--steps must be positive");
   if (o.envs <= 0) throw std::invalid_argument("--envs must be positive");
@@ -266,6 +322,7 @@ Trainer::Trainer(TrainOptions options, std::string out_dir, bool resuming) : opt
       std::max<std::int64_t>(o.buffer_capacity, spec_.max_episode_steps));
   sample_rng_.seed(derive_seed(o.seed, kSampleStream, 0));
   next_eval_at_ = o.eval_every;
+  if (selectors) selector_ = selectors(options_, *agent_, spec_);
   if (resuming) return;
   const fs::path dir(dir_);
   if (fs::exists(dir / "config.json"))
@@ -279,10 +336,11 @@ Trainer::Trainer(TrainOptions options, std::string out_dir, bool resuming) : opt
 
 Trainer::~Trainer() = default;
 
-std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, std::optional<std::int64_t> steps) {
+std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, std::optional<std::int64_t> steps,
+                                         const GoalSelectorFactory& selectors) {
   TrainOptions o = read_run_config(run_dir);
   if (steps) o.steps = *steps;
-  std::unique_ptr<Trainer> t(new Trainer(o, run_dir, true));
+  std::unique_ptr<Trainer> t(new Trainer(o, run_dir, selectors, true));
   const fs::path dir(run_dir);
   const std::string checkpoint = (dir / "checkpoint.bin").string();
   const std::string metrics = (dir / "metrics.csv").string();
@@ -312,7 +370,8 @@ void Trainer::collect_cycle(Collected& out) {
   parallel_for(K, K, [&](int k) {
     const auto e = static_cast<std::uint64_t>(first + k);
     out.outcomes[k] = play_episode(*envs_[k], *agent_, derive_seed(options_.seed, kResetStream, e),
-                                   derive_seed(options_.seed, kNoiseStream, e), false);
+                                   derive_seed(options_.seed, kNoiseStream, e), false, selector_.get(),
+                                   derive_seed(options_.seed, kGoalStream, e));
   });
 }
 
@@ -371,8 +430,10 @@ void Trainer::run(std::ostream* progress, bool live) {
       cycle_steps += r.episode.length();
       train_successes_ += r.success ? 1 : 0;
       ++train_episodes_;
+      goal_stats_.add(r.goals);
     }
     episodes_ += static_cast<std::int64_t>(collected.outcomes.size());
+    if (selector_) selector_->episodes_finished(episodes_);
     env_steps_ += cycle_steps;
     // Normaliser statistics from relabelled samples of the new episodes (as the HER baselines do).
     buffer_->sample(static_cast<int>(cycle_steps), future_p, sample_rng_, *reward_env_, terminate_on_success_, batch_,
@@ -393,6 +454,7 @@ void Trainer::run(std::ostream* progress, bool live) {
       }
       updates_ += n;
       agent_->update_targets();
+      if (selector_) selector_->after_updates(*buffer_, n, sample_rng_, *reward_env_, terminate_on_success_);
     }
     show(false);
 
@@ -410,6 +472,13 @@ void Trainer::run(std::ostream* progress, bool live) {
       row.env_steps_per_s = (env_steps_ - last_steps) / std::max(1e-9, now - last_wall);
       row.updates_per_s = (updates_ - last_updates) / std::max(1e-9, now - last_wall);
       row.train_success_rate = train_episodes_ ? static_cast<double>(train_successes_) / train_episodes_ : 0.0;
+      const GoalStatistics& g = goal_stats_;
+      if (g.chosen) row.goal_score = g.chosen_score / g.chosen;
+      if (g.resample_steps) row.switch_fraction = static_cast<double>(g.switches) / g.resample_steps;
+      if (g.scored) row.candidate_score = g.candidate_score / g.scored;
+      if (g.goals) row.goal_distance_from_start = g.distance / g.goals;
+      row.goal_selection_seconds = g.seconds;
+      goal_stats_ = {};
       loss_critic_ = loss_actor_ = 0;
       loss_count_ = train_successes_ = train_episodes_ = 0;
       last_wall = now;
@@ -445,6 +514,7 @@ void Trainer::write_checkpoint(double wall_seconds) const {
   rng << sample_rng_;
   out.put_string(rng.str());
   agent_->save(out);
+  if (selector_) selector_->save(out);
   out.put<std::uint8_t>(options_.checkpoint_buffer ? 1 : 0);
   if (options_.checkpoint_buffer) buffer_->save(out);
   const fs::path dir(dir_);
@@ -483,6 +553,7 @@ void Trainer::load_checkpoint(const std::string& path) {
   rng >> sample_rng_;
   if (!rng) in.fail("an unreadable random generator state");
   agent_->load(in);
+  if (selector_) selector_->load(in);
   if (in.get<std::uint8_t>()) buffer_->load(in);
   if (in.remaining() != 0) in.fail(std::to_string(in.remaining()) + " unexpected trailing bytes");
 }

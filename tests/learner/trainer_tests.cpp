@@ -54,10 +54,12 @@ std::vector<std::vector<std::string>> csv(const fs::path& p) {
   return rows;
 }
 
-// Every column but the wall-clock ones (wall_seconds, env_steps_per_s, updates_per_s).
+// Every column but the wall-clock ones (wall_seconds, env_steps_per_s, updates_per_s,
+// goal_selection_seconds).
 std::vector<std::vector<std::string>> without_timing(std::vector<std::vector<std::string>> rows) {
   for (auto& r : rows) {
-    if (r.size() < 10) continue;
+    if (r.size() < 17) continue;
+    r.pop_back();
     r.erase(r.begin() + 8, r.begin() + 10);
     r.erase(r.begin() + 2);
   }

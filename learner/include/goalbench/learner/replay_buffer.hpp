@@ -41,7 +41,8 @@ struct TransitionBatch {
   Eigen::VectorXd rewards;            // compute_reward(ag_{t+1}, goal)
   Eigen::VectorXd terminals;          // 1 where the episode would end there (success, when it ends on success)
   std::vector<std::uint8_t> relabelled;
-  std::vector<int> steps;  // t of each transition within its episode
+  std::vector<int> steps;     // t of each transition within its episode
+  std::vector<int> episodes;  // the buffer slot of its episode
 };
 
 class ReplayBuffer {

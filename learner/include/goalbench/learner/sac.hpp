@@ -8,10 +8,15 @@
 
 #include <Eigen/Core>
 
+#include <functional>
+#include <memory>
 #include <random>
+#include <utility>
 #include <vector>
 
 namespace goalbench::learner {
+
+class WorkPair;
 
 struct SacOptions {
   std::vector<int> hidden = {256, 256, 256};
@@ -27,6 +32,8 @@ struct SacOptions {
   bool clip_target = true;  // TD targets clipped to [-1 / (1 - gamma), 0], the sparse reward's range
   double log_std_min = -5.0, log_std_max = 2.0;
   Init init = Init::Xavier;
+  // The twin critics' passes run on two threads (the same numbers as on one).
+  bool parallel_critics = true;
 };
 
 struct SacDimensions {
@@ -37,7 +44,6 @@ struct UpdateStats {
   double critic_loss = 0;  // 0.5 * (mean squared TD error of Q1 + of Q2)
   double actor_loss = 0;   // mean(alpha * log pi - min Q)
   double entropy_coef = 0;
-  double mean_q = 0;
 };
 
 // Which critics a value is read from (the curriculum's narrow interface).
@@ -48,6 +54,9 @@ class Sac {
   using Matrix = Eigen::MatrixXf;
 
   Sac(SacDimensions dims, SacOptions options, std::uint64_t seed);
+  ~Sac();
+  Sac(const Sac&) = delete;
+  Sac& operator=(const Sac&) = delete;
 
   const SacDimensions& dimensions() const { return dims_; }
   const SacOptions& options() const { return options_; }
@@ -69,8 +78,13 @@ class Sac {
 
   // V(s, g) = min_i Q_i(s, mu(s, g), g), mu the mean action, from the chosen critics (no entropy term).
   Eigen::VectorXf value(const RowMatrix& observations, const RowMatrix& goals, ValueSource source) const;
-  // The lagged critics become a copy of the target critics.
-  void sync_lagged();
+  // Two values at once, sharing the actor's pass.
+  std::pair<Eigen::VectorXf, Eigen::VectorXf> values(const RowMatrix& observations, const RowMatrix& goals,
+                                                     ValueSource first, ValueSource second) const;
+  // The mean actions mu(s, g): observations as columns (observation_dim x B), goals as rows.
+  Matrix mean_actions(const Eigen::Ref<const Matrix>& observations, const RowMatrix& goals) const;
+  // The lagged critics become a copy of the target critics (or of the online ones).
+  void sync_lagged(ValueSource from = ValueSource::Target);
 
   Normalizer& observation_normalizer() { return observation_normalizer_; }
   Normalizer& goal_normalizer() { return goal_normalizer_; }
@@ -95,7 +109,9 @@ class Sac {
     Eigen::RowVectorXf log_prob;
   };
   void sample_policy(const Matrix& actor_output, std::mt19937_64* rng, PolicySample& out) const;
-  Eigen::VectorXf min_q(const Mlp<float>& q1, const Mlp<float>& q2, const Matrix& actor_in) const;
+  // Runs the two critics' halves of a step, in parallel when parallel_critics.
+  void both(const std::function<void()>& first, const std::function<void()>& second);
+  Eigen::VectorXf min_q(ValueSource source, const Matrix& critic_in) const;
 
   SacDimensions dims_;
   SacOptions options_;
@@ -105,6 +121,7 @@ class Sac {
   ScalarAdam entropy_optimizer_;
   Normalizer observation_normalizer_, goal_normalizer_;
   mutable std::mt19937_64 rng_;
+  std::unique_ptr<WorkPair> pair_;  // started at the first update
 
   // Scratch of update(), kept to avoid allocating per step.
   struct UpdateScratch {

@@ -8,11 +8,13 @@
 //   policy.bin      the actor and normalisers alone, for eval / rollout / render.
 #pragma once
 
+#include "goalbench/learner/goal_selector.hpp"
 #include "goalbench/learner/sac.hpp"
 #include "goalbench/tasks/env.hpp"
 
-#include <nlohmann/json_fwd.hpp>
+#include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -40,7 +42,14 @@ struct TrainOptions {
   bool checkpoint_buffer = true;    // the replay buffer goes into checkpoint.bin (exact resume)
   SacOptions sac;
   bool gamma_set = false;  // false: gamma = 1 - 1 / max_episode_steps
+  // The goal selector's options as its module writes them (null: the task's own goal, one per
+  // episode); recorded in config.json and handed back to the selector factory on resume.
+  nlohmann::json curriculum;
 };
+
+// Builds the goal selector of a run from its options (the curriculum module provides one).
+using GoalSelectorFactory =
+    std::function<std::unique_ptr<GoalSelector>(const TrainOptions&, Sac& agent, const tasks::TaskSpec& spec)>;
 
 nlohmann::json to_json(const TrainOptions& options);
 // Throws std::runtime_error naming the field for a missing or mistyped one.
@@ -51,17 +60,32 @@ struct EvalRow {
   std::int64_t env_steps = 0, updates = 0, episodes = 0;
   double wall_seconds = 0, success_rate = 0, mean_return = 0, critic_loss = 0, actor_loss = 0, entropy_coef = 0,
          env_steps_per_s = 0, updates_per_s = 0, train_success_rate = 0;
+  // Goals of the training episodes since the last evaluation (NaN where there were none):
+  double goal_score = NAN;               // mean f of the chosen goals
+  double switch_fraction = NAN;          // resampling steps that switched / resampling steps
+  double candidate_score = NAN;          // mean f over the scored candidates (mean LP or disagreement)
+  double goal_distance_from_start = NAN; // mean |g - ag_0| of the goals pursued
+  double goal_selection_seconds = 0;     // thread time spent choosing goals
 };
 const char* metrics_header();
 
+// Sums over the goals of training episodes, for the metrics' goal columns.
+struct GoalStatistics {
+  double chosen_score = 0, candidate_score = 0, distance = 0, seconds = 0;
+  std::int64_t chosen = 0, scored = 0, resample_steps = 0, switches = 0, goals = 0;
+  void add(const GoalStatistics& o);
+};
+
 class Trainer {
  public:
-  // A new run in `out_dir` (created; refused if it already holds a run).
-  Trainer(TrainOptions options, std::string out_dir);
+  // A new run in `out_dir` (created; refused if it already holds a run). Without a factory the
+  // training episodes pursue the task's own goal, one per episode.
+  Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFactory& selectors = {});
   // Continues the run in `run_dir` from its last checkpoint (or from the start if it has none);
   // `steps`, when given, replaces the run's total. Throws naming the file if the configuration or
   // the checkpoint is unreadable or corrupt, before anything in the directory is changed.
-  static std::unique_ptr<Trainer> resume(const std::string& run_dir, std::optional<std::int64_t> steps = {});
+  static std::unique_ptr<Trainer> resume(const std::string& run_dir, std::optional<std::int64_t> steps = {},
+                                         const GoalSelectorFactory& selectors = {});
   ~Trainer();
 
   // Trains to options().steps. `progress`: a one-line display rewritten in place when `live`,
@@ -70,11 +94,13 @@ class Trainer {
 
   const TrainOptions& options() const { return options_; }
   const Sac& agent() const { return *agent_; }
+  const ReplayBuffer& buffer() const { return *buffer_; }
+  const tasks::Env& reward_env() const { return *reward_env_; }
   std::int64_t env_steps() const { return env_steps_; }
   const std::vector<EvalRow>& rows() const { return rows_; }
 
  private:
-  Trainer(TrainOptions options, std::string out_dir, bool resuming);
+  Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFactory& selectors, bool resuming);
   struct Collected;
   void collect_cycle(Collected& out);
   EvalRow evaluate();
@@ -89,6 +115,7 @@ class Trainer {
   std::vector<std::unique_ptr<tasks::Env>> envs_;
   std::unique_ptr<tasks::Env> reward_env_;  // compute_reward for the replay buffer
   std::unique_ptr<Sac> agent_;
+  std::unique_ptr<GoalSelector> selector_;
   std::unique_ptr<ReplayBuffer> buffer_;
   std::mt19937_64 sample_rng_;
   TransitionBatch batch_;
@@ -98,6 +125,7 @@ class Trainer {
   // Since the last evaluation:
   double loss_critic_ = 0, loss_actor_ = 0;
   std::int64_t loss_count_ = 0, train_successes_ = 0, train_episodes_ = 0;
+  GoalStatistics goal_stats_;
 };
 
 // A trained policy read from a run directory's policy.bin: deterministic (the mean action).
