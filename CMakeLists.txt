@@ -43,7 +43,7 @@ set(GOALBENCH_REFERENCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/reference-ass
 add_subdirectory(physics)
 add_subdirectory(robots)
 add_subdirectory(tasks)
-foreach(module learner render)
+foreach(module learner curriculum render)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -1,0 +1,332 @@
+#include "goalbench/curriculum/curriculum.hpp"
+
+#include "goalbench/learner/serialize.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace goalbench::curriculum {
+namespace {
+
+using learner::RowMatrix;
+
+// The state `at` repeated once per goal, as rows.
+RowMatrix repeat_observation(const tasks::Observation& at, Eigen::Index n) {
+  return at.observation.transpose().replicate(n, 1);
+}
+
+template <typename T>
+T field(const nlohmann::json& j, const char* name) {
+  if (!j.contains(name)) throw std::runtime_error("curriculum: missing field '" + std::string(name) + "'");
+  try {
+    return j.at(name).get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw std::runtime_error("curriculum: field '" + std::string(name) + "' has the wrong type");
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> method_names() { return {"random", "random-r", "vds", "vds-r", "vdiff", "vdiff-r"}; }
+
+void validate(const CurriculumOptions& o, int max_episode_steps) {
+  const auto names = method_names();
+  if (std::find(names.begin(), names.end(), o.method) == names.end())
+    throw std::invalid_argument("unknown curriculum method '" + o.method +
+                                "' (known: random, random-r, vds, vds-r, vdiff, vdiff-r)");
+  if (o.resample_every < 0 || o.resample_every > max_episode_steps)
+    throw std::invalid_argument("--resample-every " + std::to_string(o.resample_every) + " is outside 1.." +
+                                std::to_string(max_episode_steps) + " (0: 0.2 x the episode length)");
+  if (o.candidates < 1) throw std::invalid_argument("--candidates must be at least 1");
+  if (o.fit_rate < 1) throw std::invalid_argument("--fit-rate must be at least 1 episode");
+  if (o.alp_after < 0) throw std::invalid_argument("--alp-after must be >= 0 episodes");
+  if (o.lp_values != "target" && o.lp_values != "online")
+    throw std::invalid_argument("--lp-values is '" + o.lp_values + "', expected target or online");
+  if (o.ensemble < 2) throw std::invalid_argument("--ensemble must be at least 2 Q-functions");
+  if (o.ensemble_batch < 1) throw std::invalid_argument("the ensemble batch must be at least 1");
+  if (!(o.ensemble_updates_per_update >= 0)) throw std::invalid_argument("ensemble updates per update must be >= 0");
+}
+
+nlohmann::json to_json(const CurriculumOptions& o) {
+  return {{"method", o.method},
+          {"resample_every", o.resample_every},
+          {"candidates", o.candidates},
+          {"fit_rate", o.fit_rate},
+          {"alp_after", o.alp_after},
+          {"lp_values", o.lp_values},
+          {"ensemble", o.ensemble},
+          {"ensemble_batch", o.ensemble_batch},
+          {"ensemble_updates_per_update", o.ensemble_updates_per_update}};
+}
+
+CurriculumOptions curriculum_options_from_json(const nlohmann::json& j) {
+  CurriculumOptions o;
+  o.method = field<std::string>(j, "method");
+  o.resample_every = field<int>(j, "resample_every");
+  o.candidates = field<int>(j, "candidates");
+  o.fit_rate = field<int>(j, "fit_rate");
+  o.alp_after = field<int>(j, "alp_after");
+  o.lp_values = field<std::string>(j, "lp_values");
+  o.ensemble = field<int>(j, "ensemble");
+  o.ensemble_batch = field<int>(j, "ensemble_batch");
+  o.ensemble_updates_per_update = field<double>(j, "ensemble_updates_per_update");
+  return o;
+}
+
+int sample_proportional(const Eigen::VectorXd& scores, std::mt19937_64& rng) {
+  const auto n = static_cast<int>(scores.size());
+  if (n == 0) throw std::invalid_argument("sampling a goal from no candidates");
+  double total = 0;
+  bool usable = true;
+  for (int i = 0; i < n; ++i) {
+    usable &= std::isfinite(scores[i]) && scores[i] >= 0;
+    total += scores[i];
+  }
+  if (!usable || !(total > 0) || !std::isfinite(total)) return std::uniform_int_distribution<int>(0, n - 1)(rng);
+  double u = std::uniform_real_distribution<double>(0.0, total)(rng);
+  for (int i = 0; i < n; ++i) {
+    u -= scores[i];
+    if (u < 0) return i;
+  }
+  // u landed on the total through rounding: the last candidate with a score.
+  for (int i = n - 1; i >= 0; --i)
+    if (scores[i] > 0) return i;
+  return n - 1;
+}
+
+double expected_score(const Eigen::VectorXd& scores) {
+  const double total = scores.sum();
+  return total > 0 ? scores.squaredNorm() / total : 0.0;
+}
+
+bool should_switch(const Eigen::VectorXd& candidate_scores, double current_score) {
+  return expected_score(candidate_scores) > current_score;
+}
+
+// ---- VDIFF ----
+
+LearningProgressScorer::LearningProgressScorer(learner::Sac& agent, int fit_rate, int alp_after, learner::ValueSource values)
+    : agent_(agent), fit_rate_(fit_rate), alp_after_(alp_after), values_(values) {
+  agent_.sync_lagged(values_);
+  absolute_ = alp_after_ == 0;
+}
+
+Eigen::VectorXd LearningProgressScorer::learning_progress(const tasks::Observation& at, const RowMatrix& goals) const {
+  const auto [now, before] = agent_.values(repeat_observation(at, goals.rows()), goals, values_, learner::ValueSource::Lagged);
+  return (now - before).cast<double>();
+}
+
+Eigen::VectorXd LearningProgressScorer::score(const tasks::Observation& at, const RowMatrix& goals) const {
+  const Eigen::VectorXd lp = learning_progress(at, goals);
+  return absolute_ ? Eigen::VectorXd(lp.cwiseAbs()) : Eigen::VectorXd(lp.cwiseMax(0.0));
+}
+
+void LearningProgressScorer::episodes_finished(std::int64_t total) {
+  // Re-sync at the first cycle boundary at or past every F episodes.
+  if (total - last_sync_episode_ >= fit_rate_) {
+    agent_.sync_lagged(values_);
+    last_sync_episode_ = total - (total - last_sync_episode_) % fit_rate_;
+    ++syncs_;
+  }
+  absolute_ = total >= alp_after_;
+}
+
+void LearningProgressScorer::save(learner::ByteWriter& out) const {
+  out.put<std::int64_t>(last_sync_episode_);
+  out.put<std::int64_t>(syncs_);
+  out.put<std::uint8_t>(absolute_ ? 1 : 0);
+}
+
+void LearningProgressScorer::load(learner::ByteReader& in) {
+  last_sync_episode_ = in.get<std::int64_t>();
+  syncs_ = in.get<std::int64_t>();
+  absolute_ = in.get<std::uint8_t>() != 0;
+}
+
+// ---- VDS ----
+
+ValueEnsemble::ValueEnsemble(const learner::Sac& agent, int members, int batch_size, double updates_per_update,
+                             std::uint64_t seed)
+    : agent_(agent), batch_size_(batch_size), updates_per_update_(updates_per_update) {
+  const learner::SacDimensions& d = agent.dimensions();
+  std::vector<int> sizes{d.observation + d.goal + d.action};
+  sizes.insert(sizes.end(), agent.options().hidden.begin(), agent.options().hidden.end());
+  sizes.push_back(1);
+  std::mt19937_64 rng(seed);
+  for (int k = 0; k < members; ++k) {
+    q_.emplace_back(sizes, rng, agent.options().init);  // each member its own initialisation
+    q_target_.push_back(q_.back());
+    optimizers_.emplace_back(q_.back(), learner::Adam<float>::Options{agent.options().critic_learning_rate});
+    observation_normalizers_.emplace_back(d.observation);
+    goal_normalizers_.emplace_back(d.goal);
+  }
+}
+
+Eigen::MatrixXd ValueEnsemble::member_values(const tasks::Observation& at, const RowMatrix& goals) const {
+  const learner::SacDimensions& d = agent_.dimensions();
+  const Eigen::Index n = goals.rows();
+  const Eigen::MatrixXf obs = at.observation.cast<float>().replicate(1, n);
+  const Eigen::MatrixXf actions = agent_.mean_actions(obs, goals);
+  const float low = static_cast<float>(-1.0 / (1.0 - agent_.options().gamma));
+  Eigen::MatrixXd values(q_.size(), n);
+  Eigen::MatrixXf in(d.observation + d.goal + d.action, n);
+  learner::Mlp<float>::Cache cache;
+  for (std::size_t k = 0; k < q_.size(); ++k) {
+    observation_normalizers_[k].normalize(obs, in.topRows(d.observation));
+    goal_normalizers_[k].normalize(goals.transpose(), in.middleRows(d.observation, d.goal));
+    in.bottomRows(d.action) = actions;
+    values.row(k) = q_[k].forward(in, cache).cwiseMax(low).cwiseMin(0.0f).cast<double>();
+  }
+  return values;
+}
+
+Eigen::VectorXd ValueEnsemble::score(const tasks::Observation& at, const RowMatrix& goals) const {
+  const Eigen::MatrixXd v = member_values(at, goals);
+  const Eigen::RowVectorXd mean = v.colwise().mean();
+  // Population standard deviation over the members.
+  return ((v.rowwise() - mean).array().square().colwise().sum() / static_cast<double>(v.rows())).sqrt().transpose();
+}
+
+void ValueEnsemble::train_member(int k, const learner::TransitionBatch& b) {
+  const learner::SacDimensions& d = agent_.dimensions();
+  const Eigen::Index B = b.observations.cols();
+  observation_normalizers_[k].update(b.observations.transpose().cast<double>());
+  goal_normalizers_[k].update(b.goals);
+  const double gamma = agent_.options().gamma;
+  const float low = static_cast<float>(-1.0 / (1.0 - gamma));
+  Eigen::MatrixXf in(d.observation + d.goal + d.action, B);
+  learner::Mlp<float>::Cache cache;
+  // TD target from the member's own target network at (s', pi(s', g)), the agent's mean action.
+  observation_normalizers_[k].normalize(b.next_observations, in.topRows(d.observation));
+  goal_normalizers_[k].normalize(b.goals.transpose(), in.middleRows(d.observation, d.goal));
+  in.bottomRows(d.action) = agent_.mean_actions(b.next_observations, b.goals);
+  const Eigen::RowVectorXf next = q_target_[k].forward(in, cache);
+  Eigen::RowVectorXf y(B);
+  for (Eigen::Index i = 0; i < B; ++i)
+    y[i] = std::clamp(static_cast<float>(b.rewards[i] + gamma * (1.0 - b.terminals[i]) * next[i]), low, 0.0f);
+  observation_normalizers_[k].normalize(b.observations, in.topRows(d.observation));
+  in.bottomRows(d.action) = b.actions;
+  const Eigen::RowVectorXf error = q_[k].forward(in, cache) - y;
+  q_[k].zero_gradients();
+  q_[k].backward(error / static_cast<float>(B), cache, true, nullptr);
+  optimizers_[k].step(q_[k]);
+}
+
+void ValueEnsemble::after_updates(const learner::ReplayBuffer& buffer, std::int64_t updates, std::mt19937_64& rng,
+                                  const tasks::Env& reward_env, bool terminate_on_success) {
+  updates_due_ += updates_per_update_ * static_cast<double>(updates);
+  const auto n = static_cast<std::int64_t>(std::floor(updates_due_));
+  updates_due_ -= static_cast<double>(n);
+  if (n == 0) return;
+  for (std::int64_t u = 0; u < n; ++u)
+    for (int k = 0; k < static_cast<int>(q_.size()); ++k) {
+      // Without HER relabelling: the goals the episodes pursued (VDS's ve_replay_strategy = none).
+      buffer.sample(batch_size_, 0.0, rng, reward_env, terminate_on_success, batch_);
+      train_member(k, batch_);
+    }
+  const auto polyak = static_cast<float>(agent_.options().polyak);
+  for (std::size_t k = 0; k < q_.size(); ++k) q_[k].polyak_into(q_target_[k], polyak);
+}
+
+void ValueEnsemble::save(learner::ByteWriter& out) const {
+  out.put<std::uint32_t>(static_cast<std::uint32_t>(q_.size()));
+  out.put<double>(updates_due_);
+  for (std::size_t k = 0; k < q_.size(); ++k) {
+    q_[k].save(out);
+    q_target_[k].save(out);
+    optimizers_[k].save(out);
+    observation_normalizers_[k].save(out);
+    goal_normalizers_[k].save(out);
+  }
+}
+
+void ValueEnsemble::load(learner::ByteReader& in) {
+  if (in.get<std::uint32_t>() != q_.size()) in.fail("a value ensemble of another size");
+  updates_due_ = in.get<double>();
+  for (std::size_t k = 0; k < q_.size(); ++k) {
+    for (learner::Mlp<float>* net : {&q_[k], &q_target_[k]}) {
+      learner::Mlp<float> loaded = learner::Mlp<float>::load(in);
+      if (loaded.sizes() != net->sizes()) in.fail("an ensemble member of other layer sizes");
+      *net = std::move(loaded);
+    }
+    optimizers_[k].load(in);
+    observation_normalizers_[k].load(in);
+    goal_normalizers_[k].load(in);
+  }
+}
+
+// ---- Resampling rules ----
+
+CurriculumSelector::CurriculumSelector(std::unique_ptr<GoalScorer> scorer, Rule rule, int resample_every, int candidates)
+    : scorer_(std::move(scorer)), rule_(rule), resample_every_(resample_every), candidates_(candidates) {
+  if (rule != Rule::Never && resample_every < 1) throw std::invalid_argument("resampling needs R >= 1");
+}
+
+learner::GoalDecision CurriculumSelector::choose(const tasks::Env& env, const tasks::Observation& at, int t,
+                                                 std::mt19937_64& rng) const {
+  learner::GoalDecision d;
+  if (t > 0 && (rule_ == Rule::Never || t % resample_every_ != 0)) return d;
+  d.resample_step = t > 0;
+  if (!scorer_) {  // uniform: f = 1 everywhere, one draw is a draw from p
+    d.goal = env.sample_goal(rng);
+    d.chosen_score = d.mean_candidate_score = 1.0;
+    return d;
+  }
+  RowMatrix goals(candidates_ + 1, env.spec().goal_dim);
+  for (int i = 0; i < candidates_; ++i) goals.row(i) = env.sample_goal(rng).transpose();
+  goals.row(candidates_) = at.desired_goal.transpose();  // scored in the same pass, for the selective rule
+  const Eigen::VectorXd all = scorer_->score(at, goals);
+  const Eigen::VectorXd scores = all.head(candidates_);
+  d.mean_candidate_score = scores.mean();
+  if (d.resample_step && rule_ == Rule::Selective && !should_switch(scores, all[candidates_])) return d;
+  const int chosen = sample_proportional(scores, rng);
+  d.goal = goals.row(chosen).transpose();
+  d.chosen_score = scores[chosen];
+  return d;
+}
+
+void CurriculumSelector::after_updates(const learner::ReplayBuffer& buffer, std::int64_t updates, std::mt19937_64& rng,
+                                       const tasks::Env& reward_env, bool terminate_on_success) {
+  if (scorer_) scorer_->after_updates(buffer, updates, rng, reward_env, terminate_on_success);
+}
+
+void CurriculumSelector::episodes_finished(std::int64_t total) {
+  if (scorer_) scorer_->episodes_finished(total);
+}
+
+void CurriculumSelector::save(learner::ByteWriter& out) const {
+  if (scorer_) scorer_->save(out);
+}
+
+void CurriculumSelector::load(learner::ByteReader& in) {
+  if (scorer_) scorer_->load(in);
+}
+
+std::unique_ptr<CurriculumSelector> make_selector(const CurriculumOptions& o, learner::Sac& agent,
+                                                  const tasks::TaskSpec& spec, std::uint64_t seed) {
+  validate(o, spec.max_episode_steps);
+  const bool resampling = o.method.ends_with("-r");
+  const int R = o.resample_every > 0 ? o.resample_every
+                                     : std::max(1, static_cast<int>(std::lround(0.2 * spec.max_episode_steps)));
+  std::unique_ptr<GoalScorer> scorer;
+  if (o.method.starts_with("vdiff"))
+    scorer = std::make_unique<LearningProgressScorer>(
+        agent, o.fit_rate, o.alp_after, o.lp_values == "online" ? learner::ValueSource::Online : learner::ValueSource::Target);
+  else if (o.method.starts_with("vds"))
+    scorer = std::make_unique<ValueEnsemble>(agent, o.ensemble, o.ensemble_batch, o.ensemble_updates_per_update, seed);
+  using Rule = CurriculumSelector::Rule;
+  const Rule rule = !resampling ? Rule::Never : (scorer ? Rule::Selective : Rule::Always);
+  return std::make_unique<CurriculumSelector>(std::move(scorer), rule, R, o.candidates);
+}
+
+learner::GoalSelectorFactory selector_factory() {
+  return [](const learner::TrainOptions& run, learner::Sac& agent,
+            const tasks::TaskSpec& spec) -> std::unique_ptr<learner::GoalSelector> {
+    if (run.curriculum.is_null()) return nullptr;
+    // The ensemble's initialisation gets its own stream of the run's seed.
+    return make_selector(curriculum_options_from_json(run.curriculum), agent, spec, run.seed ^ 0x5653445f454e534bull);
+  };
+}
+
+}  // namespace goalbench::curriculum

@@ -1,0 +1,317 @@
+// Curricula: eq. 6 sampling, the selective rule (eqs. 4-5), VDIFF's learning progress and its lag,
+// VDS's disagreement, and continuous goal sampling inside training episodes.
+#include "goalbench/curriculum/curriculum.hpp"
+#include "goalbench/learner/trainer.hpp"
+#include "goalbench/tasks/registry.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+namespace goalbench::curriculum {
+namespace {
+namespace fs = std::filesystem;
+using learner::RowMatrix;
+
+TEST(Sampling, FrequenciesFollowTheScores) {
+  Eigen::VectorXd f(5);
+  f << 1, 2, 3, 4, 0;
+  std::mt19937_64 rng(42);
+  const int n = 200000;
+  std::vector<int> counts(5);
+  for (int i = 0; i < n; ++i) counts[sample_proportional(f, rng)]++;
+  // Binomial standard deviation sqrt(p (1 - p) / n) <= 0.0011: 5 sigma = 0.0056.
+  for (int i = 0; i < 5; ++i) EXPECT_NEAR(static_cast<double>(counts[i]) / n, f[i] / 10.0, 0.0056) << "candidate " << i;
+  EXPECT_EQ(counts[4], 0) << "a zero score is never chosen";
+}
+
+TEST(Sampling, ZeroOrUnusableScoresFallBackToUniform) {
+  std::mt19937_64 rng(1);
+  for (const Eigen::VectorXd& f : {Eigen::VectorXd(Eigen::VectorXd::Zero(4)),
+                                   Eigen::VectorXd((Eigen::VectorXd(4) << 1, NAN, 2, 3).finished()),
+                                   Eigen::VectorXd((Eigen::VectorXd(4) << 1, INFINITY, 2, 3).finished())}) {
+    std::vector<int> counts(4);
+    const int n = 80000;
+    for (int i = 0; i < n; ++i) counts[sample_proportional(f, rng)]++;
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(static_cast<double>(counts[i]) / n, 0.25, 0.0077) << f.transpose();
+  }
+}
+
+TEST(SelectiveRule, SwitchesExactlyWhenTheExpectedScoreIsHigher) {
+  Eigen::VectorXd f(2);
+  f << 1, 3;
+  EXPECT_DOUBLE_EQ(expected_score(f), 2.5);  // (1 + 9) / (1 + 3)
+  EXPECT_TRUE(should_switch(f, 2.4));
+  EXPECT_FALSE(should_switch(f, 2.5));
+  EXPECT_FALSE(should_switch(f, 2.6));
+  EXPECT_FALSE(should_switch(Eigen::VectorXd::Zero(3), 0.0));
+  EXPECT_TRUE(should_switch(Eigen::VectorXd::Ones(3), 0.0));
+}
+
+// f(s, g) = max(0, g_x - 1.2): a hand-set score on FetchReach goals.
+class GoalXScorer final : public GoalScorer {
+ public:
+  Eigen::VectorXd score(const tasks::Observation&, const RowMatrix& goals) const override {
+    return (goals.col(0).array() - 1.2).cwiseMax(0.0);
+  }
+};
+
+TEST(SelectiveRule, TheSelectorKeepsOrSwitchesByEquations4And5) {
+  const auto env = tasks::make_env("FetchReach-v1");
+  tasks::Observation at = env->reset(3);
+  const int N = 200;
+  CurriculumSelector selector(std::make_unique<GoalXScorer>(), CurriculumSelector::Rule::Selective, 10, N);
+  for (int trial = 0; trial < 40; ++trial) {
+    std::mt19937_64 rng(trial), replay(trial);
+    // The candidates the selector will draw, and E over them.
+    RowMatrix candidates(N, 3);
+    for (int i = 0; i < N; ++i) candidates.row(i) = env->sample_goal(replay).transpose();
+    const Eigen::VectorXd f = GoalXScorer().score(at, candidates);
+    const double E = expected_score(f);
+    // A current goal just above or just below E.
+    at.desired_goal = Eigen::Vector3d(1.2 + E + (trial % 2 ? 1e-3 : -1e-3), 0.7, 0.5);
+    const learner::GoalDecision d = selector.choose(*env, at, 10, rng);
+    EXPECT_TRUE(d.resample_step);
+    EXPECT_EQ(d.goal.has_value(), trial % 2 == 0) << "E " << E << ", current " << at.desired_goal[0] - 1.2;
+    if (d.goal) {
+      EXPECT_GT((*d.goal)[0], 1.2) << "a goal of score 0 was chosen";
+    }
+    // Not a resampling step: nothing happens.
+    EXPECT_FALSE(selector.choose(*env, at, 11, rng).goal.has_value());
+  }
+}
+
+TEST(Resampling, GoalsChangeOnlyEveryRSteps) {
+  const auto env = tasks::make_env("FetchReach-v1");
+  const tasks::Observation at = env->reset(1);
+  CurriculumSelector always(nullptr, CurriculumSelector::Rule::Always, 10, 1000);
+  CurriculumSelector never(nullptr, CurriculumSelector::Rule::Never, 10, 1000);
+  std::mt19937_64 rng(5);
+  for (int t = 0; t < 50; ++t) {
+    EXPECT_EQ(always.choose(*env, at, t, rng).goal.has_value(), t % 10 == 0) << t;
+    EXPECT_EQ(never.choose(*env, at, t, rng).goal.has_value(), t == 0) << t;
+  }
+}
+
+learner::SacOptions small_networks() {
+  learner::SacOptions o;
+  o.hidden = {32, 32};
+  return o;
+}
+
+// A SAC agent whose target critics have moved away from the lagged ones.
+void train_a_little(learner::Sac& agent, int updates) {
+  learner::TransitionBatch batch;
+  const auto& d = agent.dimensions();
+  const int B = 32;
+  std::mt19937_64 rng(3);
+  for (int i = 0; i < updates; ++i) {
+    batch.observations = Eigen::MatrixXf::Random(d.observation, B);
+    batch.next_observations = Eigen::MatrixXf::Random(d.observation, B);
+    batch.actions = Eigen::MatrixXf::Random(d.action, B);
+    batch.goals = RowMatrix::Random(B, d.goal);
+    batch.rewards = Eigen::VectorXd::NullaryExpr(B, [&] { return rng() % 2 ? 0.0 : -1.0; });
+    batch.terminals = Eigen::VectorXd::Zero(B);
+    agent.update(batch);
+    agent.update_targets();
+  }
+}
+
+TEST(Vdiff, LearningProgressIsTheTargetMinusTheLaggedValue) {
+  learner::Sac agent({10, 3, 4}, small_networks(), 1);
+  LearningProgressScorer vdiff(agent, 10, 100, learner::ValueSource::Target);
+  train_a_little(agent, 30);
+  tasks::Observation at;
+  at.observation = Eigen::VectorXd::LinSpaced(10, -1, 1);
+  const RowMatrix goals = RowMatrix::Random(64, 3);
+  const Eigen::VectorXd lp = vdiff.learning_progress(at, goals);
+  const RowMatrix obs = at.observation.transpose().replicate(64, 1);
+  const Eigen::VectorXd expected =
+      (agent.value(obs, goals, learner::ValueSource::Target) - agent.value(obs, goals, learner::ValueSource::Lagged)).cast<double>();
+  EXPECT_EQ(lp, expected);
+  EXPECT_GT(lp.cwiseAbs().maxCoeff(), 1e-4) << "the target critics moved";
+  // Before M episodes: max(LP, 0). (Early on the values fall, so LP < 0 and the scores are 0:
+  // the paper's reason for not using |LP| from the start.)
+  ASSERT_LT(lp.minCoeff(), 0.0);
+  EXPECT_EQ(vdiff.score(at, goals), Eigen::VectorXd(lp.cwiseMax(0.0)));
+}
+
+TEST(Vdiff, TheLagResyncsEveryFEpisodesAndAbsoluteLpFollowsM) {
+  learner::Sac agent({10, 3, 4}, small_networks(), 2);
+  LearningProgressScorer vdiff(agent, 10, 12, learner::ValueSource::Target);
+  tasks::Observation at;
+  at.observation = Eigen::VectorXd::Ones(10);
+  const RowMatrix goals = RowMatrix::Random(32, 3);
+  train_a_little(agent, 20);
+  const Eigen::VectorXd before = vdiff.learning_progress(at, goals);
+  ASSERT_GT(before.cwiseAbs().maxCoeff(), 0.0);
+  vdiff.episodes_finished(4);  // cycles of 4 episodes
+  vdiff.episodes_finished(8);
+  EXPECT_EQ(vdiff.syncs(), 0);
+  EXPECT_EQ(vdiff.learning_progress(at, goals), before) << "no sync before F episodes";
+  EXPECT_FALSE(vdiff.absolute());
+  vdiff.episodes_finished(12);  // past 10: re-sync
+  EXPECT_EQ(vdiff.syncs(), 1);
+  EXPECT_EQ(vdiff.learning_progress(at, goals).cwiseAbs().maxCoeff(), 0.0) << "lag = target right after a sync";
+  EXPECT_TRUE(vdiff.absolute()) << "M = 12 episodes reached";
+  train_a_little(agent, 20);
+  vdiff.episodes_finished(16);
+  EXPECT_EQ(vdiff.syncs(), 1);
+  const Eigen::VectorXd lp = vdiff.learning_progress(at, goals);
+  EXPECT_EQ(vdiff.score(at, goals), Eigen::VectorXd(lp.cwiseAbs()));
+  vdiff.episodes_finished(20);
+  EXPECT_EQ(vdiff.syncs(), 2);
+  vdiff.episodes_finished(24);
+  vdiff.episodes_finished(28);
+  EXPECT_EQ(vdiff.syncs(), 2);
+  vdiff.episodes_finished(32);
+  EXPECT_EQ(vdiff.syncs(), 3);
+}
+
+TEST(Vds, DisagreementIsThePopulationStandardDeviation) {
+  learner::Sac agent({10, 3, 4}, small_networks(), 3);
+  ValueEnsemble vds(agent, 3, 32, 1.0, 7);
+  // Hand-set members: constant outputs -1, -2 and -4.5 (zero weights, a bias), so the values and
+  // their spread are known exactly.
+  const float outputs[3] = {-1.0f, -2.0f, -4.5f};
+  for (int k = 0; k < 3; ++k) {
+    auto& net = vds.members()[k];
+    for (auto& w : net.weights()) w.setZero();
+    for (auto& b : net.biases()) b.setZero();
+    net.biases().back()[0] = outputs[k];
+  }
+  tasks::Observation at;
+  at.observation = Eigen::VectorXd::Random(10);
+  const RowMatrix goals = RowMatrix::Random(5, 3);
+  const Eigen::VectorXd f = vds.score(at, goals);
+  const double mean = (-1.0 - 2.0 - 4.5) / 3;
+  const double sd = std::sqrt((std::pow(-1.0 - mean, 2) + std::pow(-2.0 - mean, 2) + std::pow(-4.5 - mean, 2)) / 3);
+  for (int i = 0; i < 5; ++i) EXPECT_NEAR(f[i], sd, 1e-6);
+  // Values are clipped to [-1/(1-gamma), 0] before the spread: a member at +3 counts as 0.
+  vds.members()[0].biases().back()[0] = 3.0f;
+  const Eigen::MatrixXd v = vds.member_values(at, goals);
+  EXPECT_EQ(v(0, 0), 0.0);
+  // And on trained members the score is the std of member_values, column by column.
+  train_a_little(agent, 5);
+  ValueEnsemble trained(agent, 3, 32, 1.0, 8);
+  const Eigen::MatrixXd tv = trained.member_values(at, goals);
+  const Eigen::VectorXd tf = trained.score(at, goals);
+  for (int i = 0; i < 5; ++i) {
+    const double m = tv.col(i).mean();
+    EXPECT_NEAR(tf[i], std::sqrt((tv.col(i).array() - m).square().mean()), 1e-9);
+  }
+  EXPECT_GT(tf.minCoeff(), 0.0) << "members of different initialisations disagree";
+}
+
+learner::TrainOptions small_run(const std::string& method, std::int64_t steps) {
+  learner::TrainOptions o;
+  o.task = "FetchReach-v1";
+  o.steps = steps;
+  o.seed = 4;
+  o.envs = 2;
+  o.batch_size = 32;
+  o.eval_every = 100;
+  o.eval_episodes = 2;
+  o.sac.hidden = {32, 32};
+  CurriculumOptions c;
+  c.method = method;
+  c.resample_every = 10;
+  c.candidates = 50;
+  c.fit_rate = 2;
+  c.alp_after = 2;
+  c.ensemble_batch = 32;
+  o.curriculum = to_json(c);
+  return o;
+}
+
+std::string fresh_dir(const std::string& name) {
+  const fs::path p = fs::path(::testing::TempDir()) / ("goalbench_curriculum_" + name);
+  fs::remove_all(p);
+  return p.string();
+}
+
+TEST(ContinuousGoalSampling, StoredStepsKeepTheGoalInForceAndHerStaysInTheEpisode) {
+  learner::Trainer trainer(small_run("random-r", 100), fresh_dir("r10"), selector_factory());
+  trainer.run();
+  const learner::ReplayBuffer& buffer = trainer.buffer();
+  ASSERT_EQ(buffer.episodes(), 2);
+  std::mt19937_64 rng(1);
+  learner::TransitionBatch plain, relabelled;
+  buffer.sample(6000, 0.0, rng, trainer.reward_env(), false, plain);
+  // (episode, t) -> the goal of step t and ag_{t+1}.
+  std::map<std::pair<int, int>, std::pair<Eigen::VectorXd, Eigen::VectorXd>> steps;
+  for (int i = 0; i < 6000; ++i)
+    steps[{plain.episodes[i], plain.steps[i]}] = {plain.goals.row(i).transpose(), plain.next_achieved_goals.row(i).transpose()};
+  ASSERT_EQ(steps.size(), 100u) << "every stored step was drawn";
+  for (int e : {0, 1})
+    for (int t = 1; t < 50; ++t) {
+      const bool same = steps[{e, t}].first == steps[{e, t - 1}].first;
+      EXPECT_EQ(same, t % 10 != 0) << "episode " << e << ": the goal changes only at t = 10, 20, 30, 40 (t = " << t << ")";
+    }
+  buffer.sample(3000, 1.0, rng, trainer.reward_env(), false, relabelled);
+  for (int i = 0; i < 3000; ++i) {
+    const int e = relabelled.episodes[i], t = relabelled.steps[i];
+    bool future = false;
+    for (int u = t; u < 50; ++u) future |= steps[{e, u}].second == relabelled.goals.row(i).transpose();
+    ASSERT_TRUE(future) << "a relabelled goal that is no later achieved goal of its own episode";
+  }
+}
+
+TEST(ContinuousGoalSampling, MetricsReportTheCurriculum) {
+  const std::string dir = fresh_dir("metrics");
+  learner::Trainer trainer(small_run("vdiff-r", 200), dir, selector_factory());
+  trainer.run();
+  ASSERT_EQ(trainer.rows().size(), 2u);
+  for (const auto& r : trainer.rows()) {
+    EXPECT_GE(r.goal_score, 0.0);
+    EXPECT_GE(r.switch_fraction, 0.0);
+    EXPECT_LE(r.switch_fraction, 1.0);
+    EXPECT_GE(r.candidate_score, 0.0);
+    EXPECT_GT(r.goal_distance_from_start, 0.0);
+    EXPECT_GT(r.goal_selection_seconds, 0.0);
+  }
+  std::ifstream config(fs::path(dir) / "config.json");
+  const nlohmann::json j = nlohmann::json::parse(config);
+  EXPECT_EQ(j["curriculum"]["method"], "vdiff-r");
+  EXPECT_EQ(j["curriculum"]["resample_every"], 10);
+}
+
+// Resume restores the curriculum's own state (VDS's ensemble, VDIFF's lag) with the agent's.
+class CurriculumResume : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CurriculumResume, ContinuesExactly) {
+  const std::string whole = fresh_dir(GetParam() + "_whole"), part = fresh_dir(GetParam() + "_part");
+  learner::Trainer(small_run(GetParam(), 300), whole, selector_factory()).run();
+  learner::Trainer(small_run(GetParam(), 200), part, selector_factory()).run();
+  auto resumed = learner::Trainer::resume(part, 300, selector_factory());
+  resumed->run();
+  auto read = [](const std::string& dir) {
+    std::ifstream in(fs::path(dir) / "policy.bin", std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(read(whole), read(part));
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, CurriculumResume, ::testing::Values("vds-r", "vdiff-r"),
+                         [](const auto& info) { return info.param == "vds-r" ? std::string("vds_r") : std::string("vdiff_r"); });
+
+TEST(Options, BadValuesAreNamed) {
+  CurriculumOptions o;
+  o.method = "goalgan";
+  EXPECT_THROW(
+      try { validate(o, 50); } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("goalgan"), std::string::npos);
+        throw;
+      },
+      std::invalid_argument);
+  o.method = "vdiff-r";
+  o.resample_every = 60;
+  EXPECT_THROW(validate(o, 50), std::invalid_argument);
+  EXPECT_EQ(curriculum_options_from_json(to_json(o)).resample_every, 60);
+}
+
+}  // namespace
+}  // namespace goalbench::curriculum
