@@ -73,8 +73,11 @@ void apply_decision(tasks::Env& env, const GoalDecision& d, const tasks::Vector&
 
 // Plays one episode: the agent's sampled action (or its mean when `deterministic`) at each step.
 // With a selector, the goals are its choices, from the reset state and from each state reached.
+// With probability random_action_prob a step takes a uniform random action instead (the HER
+// baselines' random_eps).
 EpisodeOutcome play_episode(tasks::Env& env, const Sac& agent, std::uint64_t reset_seed, std::uint64_t noise_seed,
-                            bool deterministic, const GoalSelector* selector = nullptr, std::uint64_t goal_seed = 0) {
+                            bool deterministic, const GoalSelector* selector = nullptr, std::uint64_t goal_seed = 0,
+                            double random_action_prob = 0.0) {
   const tasks::TaskSpec& spec = env.spec();
   std::mt19937_64 noise(noise_seed), goal_rng(goal_seed);
   Sac::ActingScratch scratch;
@@ -105,7 +108,9 @@ EpisodeOutcome play_episode(tasks::Env& env, const Sac& agent, std::uint64_t res
   int t = 0;
   while (t < T) {
     const Eigen::MatrixXf a = agent.act(obs.observation.transpose(), obs.desired_goal.transpose(), deterministic, noise, scratch);
-    const tasks::Vector action = a.col(0).cast<double>();
+    tasks::Vector action = a.col(0).cast<double>();
+    if (random_action_prob > 0 && std::uniform_real_distribution<double>(0, 1)(noise) < random_action_prob)
+      for (Eigen::Index i = 0; i < action.size(); ++i) action[i] = std::uniform_real_distribution<double>(-1, 1)(noise);
     e.goals.row(t) = env.desired_goal().transpose();
     e.actions.row(t) = action.transpose();
     const tasks::StepResult step = env.step(action);
@@ -227,6 +232,7 @@ nlohmann::json to_json(const TrainOptions& o) {
           {"eval_seed", o.eval_seed},
           {"terminate_on_success", o.terminate_on_success ? nlohmann::json(*o.terminate_on_success) : nlohmann::json()},
           {"checkpoint_buffer", o.checkpoint_buffer},
+          {"random_action_prob", o.random_action_prob},
           {"curriculum", o.curriculum},
           {"sac", sac}};
 }
@@ -251,6 +257,7 @@ TrainOptions train_options_from_json(const nlohmann::json& j) {
     o.terminate_on_success = field<bool>(j, "terminate_on_success", where);
   o.checkpoint_buffer = field<bool>(j, "checkpoint_buffer", where);
   if (j.contains("curriculum")) o.curriculum = j["curriculum"];
+  o.random_action_prob = field<double>(j, "random_action_prob", where);
   const auto sac = field<nlohmann::json>(j, "sac", where);
   const std::string sw = where + " sac";
   o.sac.hidden = field<std::vector<int>>(sac, "hidden", sw);
@@ -310,6 +317,8 @@ Trainer::Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFa
   if (o.eval_every <= 0) throw std::invalid_argument("--eval-every must be positive");
   if (o.eval_episodes <= 0) throw std::invalid_argument("--eval-episodes must be positive");
   if (!(o.her_k > 0)) throw std::invalid_argument("the HER k must be positive");
+  if (!(o.random_action_prob >= 0 && o.random_action_prob <= 1))
+    throw std::invalid_argument("--random-actions must be a probability in [0, 1]");
   for (int i = 0; i < o.envs; ++i) envs_.push_back(make_task_env(o));
   reward_env_ = make_task_env(o);
   spec_ = envs_.front()->spec();
@@ -371,7 +380,7 @@ void Trainer::collect_cycle(Collected& out) {
     const auto e = static_cast<std::uint64_t>(first + k);
     out.outcomes[k] = play_episode(*envs_[k], *agent_, derive_seed(options_.seed, kResetStream, e),
                                    derive_seed(options_.seed, kNoiseStream, e), false, selector_.get(),
-                                   derive_seed(options_.seed, kGoalStream, e));
+                                   derive_seed(options_.seed, kGoalStream, e), options_.random_action_prob);
   });
 }
 
