@@ -5,6 +5,7 @@ add_library(goalbench_physics
   src/plugin_world.cpp
   bullet/bullet_world.cpp
   bullet/drive_constraints.cpp
+  bullet/bullet_collision.cpp
   mujoco/mjcf.cpp
   mujoco/mujoco_world.cpp)
 target_include_directories(goalbench_physics PUBLIC include PRIVATE bullet mujoco)

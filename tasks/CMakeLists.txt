@@ -4,6 +4,10 @@ add_library(goalbench_tasks
   src/registry.cpp
   src/policies.cpp
   fetch/fetch.cpp
-  fetch/fetch_expert.cpp)
+  fetch/fetch_expert.cpp
+  maze/maze.cpp
+  panda/panda.cpp
+  panda/panda_ik.cpp
+  panda/panda_expert.cpp)
 target_include_directories(goalbench_tasks PUBLIC include)
 target_link_libraries(goalbench_tasks PUBLIC goalbench_physics PRIVATE goalbench_robots)

@@ -100,6 +100,30 @@ FetchConfig pick_and_place_config() {
 
 namespace {
 
+// Views for renderers. "default" is the reference's _viewer_setup: looking at the gripper's start
+// (the settling target) from 2.5 m, azimuth 132, elevation -14; the others frame the table top.
+void add_cameras(physics::Scene& scene, const FetchConfig& config, const Vec3& table_top) {
+  const physics::Articulation& robot = scene.articulations.front();
+  std::vector<double> q;
+  for (const physics::Link& link : robot.links) q.push_back(link.joint.initial_position);
+  const Vec3 gripper_start = robots::forward_kinematics(robot, q)[require_link(robot, "grip")].position +
+                             kSettleOffset + Vec3(0, 0, config.gripper_extra_height);
+  const double reach = config.puck ? 1.3 : 1.0;  // the Slide table is 2.5 times as long
+  auto camera = [](std::string name, const Vec3& lookat, double distance, double azimuth, double elevation) {
+    physics::Camera c;
+    c.name = std::move(name);
+    c.lookat = lookat;
+    c.distance = distance;
+    c.azimuth = azimuth;
+    c.elevation = elevation;
+    return c;
+  };
+  scene.cameras = {camera("default", gripper_start, 2.5, 132.0, -14.0),
+                   camera("front", table_top, 1.5 * reach, 180.0, -40.0),
+                   camera("side", table_top, 1.6 * reach, 90.0, -30.0),
+                   camera("top", table_top, 1.6 * reach, 0.0, -90.0)};
+}
+
 TaskSpec make_spec(const FetchConfig& c) {
   TaskSpec s;
   s.id = c.id;
@@ -214,6 +238,7 @@ physics::Scene FetchEnv::build_scene() const {
       scene.servos.push_back(servo);
     }
   }
+  add_cameras(scene, config_, table.pose.position + Vec3(0, 0, 0.4));
   return scene;
 }
 

@@ -2,6 +2,8 @@
 
 #include "../fetch/fetch.hpp"
 #include "../fetch/fetch_expert.hpp"
+#include "../maze/maze.hpp"
+#include "../panda/panda.hpp"
 
 #include <functional>
 #include <stdexcept>
@@ -18,6 +20,10 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
     for (auto config : {fetch::reach_config(), fetch::push_config(), fetch::slide_config(),
                         fetch::pick_and_place_config()})
       t.emplace_back(config.id, [config](const EnvOptions& o) { return std::make_unique<fetch::FetchEnv>(config, o); });
+    for (const auto& config : panda::all_configs())
+      t.emplace_back(config.id, [config](const EnvOptions& o) { return std::make_unique<panda::PandaEnv>(config, o); });
+    for (const maze::MazeLayout* layout : {&maze::maze_a(), &maze::maze_b(), &maze::maze_c()})
+      t.emplace_back(layout->id, [layout](const EnvOptions& o) { return std::make_unique<maze::MazeEnv>(*layout, o); });
     return t;
   }();
   return tasks;
@@ -45,6 +51,8 @@ std::unique_ptr<Env> make_env(const std::string& id, const EnvOptions& options) 
 
 std::unique_ptr<Policy> make_scripted_policy(const std::string& id) {
   if (auto expert = fetch::make_fetch_expert(id)) return expert;
+  if (auto expert = maze::make_maze_expert(id)) return expert;
+  if (auto expert = panda::make_panda_expert(id)) return expert;
   unknown(id);
 }
 

@@ -1,6 +1,7 @@
 // The goalbench command line, run in-process through run_cli.
 #include "run_cli.hpp"
 #include "goalbench/cli/cli.hpp"
+#include "goalbench/tasks/registry.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -41,19 +42,19 @@ using goalbench::cli::testing::TempDir;
 
 const std::vector<std::string> kFetch = {"FetchReach-v1", "FetchPush-v1", "FetchSlide-v1", "FetchPickAndPlace-v1"};
 
-TEST(Cli, ListPrintsTheFetchIdsOnePerLine) {
+TEST(Cli, ListPrintsEveryRegisteredIdOnePerLine) {
   const Result r = run({"list"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto lines = lines_of(r.out);
   for (const auto& id : kFetch) EXPECT_NE(std::find(lines.begin(), lines.end(), id), lines.end()) << id;
-  EXPECT_EQ(lines.size(), 4u) << r.out;
+  EXPECT_EQ(lines, goalbench::tasks::task_ids()) << r.out;
 }
 
 TEST(Cli, ListDetailsPrintsTheSpec) {
   const Result r = run({"list", "--details"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto lines = lines_of(r.out);
-  ASSERT_EQ(lines.size(), 4u) << r.out;
+  ASSERT_EQ(lines.size(), goalbench::tasks::task_ids().size()) << r.out;
   bool reach = false;
   for (const auto& line : lines) {
     const auto tab = line.find('\t');

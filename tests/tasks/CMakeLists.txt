@@ -1,3 +1,3 @@
 goalbench_test(tasks_tests
-  SOURCES env_contract_tests.cpp fetch_tests.cpp
-  LIBS goalbench_tasks goalbench_reference)
+  SOURCES env_contract_tests.cpp fetch_tests.cpp maze_tests.cpp panda_tests.cpp
+  LIBS goalbench_tasks goalbench_robots goalbench_reference)

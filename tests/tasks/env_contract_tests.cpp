@@ -51,7 +51,12 @@ TEST_P(EnvContract, RewardAndSuccessFollowTheDistanceAndThreshold) {
   // Rows at distances just inside, at, and beyond the threshold along a fixed direction.
   const std::vector<double> distances = {0.0, 0.5 * th, 0.999 * th, th, 1.001 * th, 3 * th};
   GoalBatch achieved(distances.size(), spec.goal_dim), desired(distances.size(), spec.goal_dim);
-  Vector dir = Vector::Ones(spec.goal_dim).normalized();
+  Vector dir = Vector::Ones(spec.goal_dim);
+  // Orthogonal to the goal itself, so that goal spaces that measure angles (PandaFlip's
+  // quaternions) see the distance grow along it too; Euclidean ones are indifferent.
+  if (base.norm() > 0) dir -= dir.dot(base) / base.squaredNorm() * base;
+  if (dir.norm() < 1e-9) dir = Vector::Unit(spec.goal_dim, 0);  // a goal along (1, ..., 1)
+  dir.normalize();
   for (std::size_t i = 0; i < distances.size(); ++i) {
     desired.row(i) = base.transpose();
     achieved.row(i) = (base + dir * distances[i]).transpose();

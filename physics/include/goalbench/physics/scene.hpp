@@ -172,6 +172,19 @@ struct ContactExclusion {
   FrameRef a, b;
 };
 
+// A named viewpoint for renderers (MJCF's <camera>), in MuJoCo's free-camera terms: the camera
+// looks at `lookat` from `distance` metres away; azimuth (degrees about +z, 0 = looking along +x)
+// and elevation (degrees, negative = looking down) give the viewing direction
+// (cos e cos a, cos e sin a, sin e). fovy: vertical field of view in degrees. Physics ignores it.
+struct Camera {
+  std::string name;
+  Vec3 lookat = Vec3::Zero();
+  double distance = 2.0;
+  double azimuth = 90.0;
+  double elevation = -45.0;
+  double fovy = 45.0;
+};
+
 struct Scene {
   double timestep = 0.002;
   Vec3 gravity = Vec3(0, 0, -9.81);
@@ -183,6 +196,7 @@ struct Scene {
   std::vector<PositionServo> servos;
   std::vector<TargetWeld> welds;
   std::vector<ContactExclusion> contact_exclusions;
+  std::vector<Camera> cameras;  // views for renderers; the first is the task's default view
 
   int body_index(const std::string& name) const;         // -1 if absent
   int articulation_index(const std::string& name) const;  // -1 if absent
