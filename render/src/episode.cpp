@@ -1,0 +1,134 @@
+#include "goalbench/render/episode.hpp"
+
+#include <cctype>
+#include <cstdio>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+
+namespace goalbench::render {
+namespace {
+
+class Mp4Sink final : public FrameSink {
+ public:
+  Mp4Sink(const std::filesystem::path& path, int width, int height, double fps, const VideoOptions& video)
+      : writer_(path, width, height, fps, video) {}
+  void write(const Image& frame) override { writer_.add_frame(frame); }
+  void finish() override { writer_.finish(); }
+  int frames() const override { return writer_.frames(); }
+  std::string describe() const override { return writer_.path().string() + " (H.264 MP4)"; }
+
+ private:
+  Mp4Writer writer_;
+};
+
+class PngDirectorySink final : public FrameSink {
+ public:
+  PngDirectorySink(std::filesystem::path dir, int width, int height) : dir_(std::move(dir)), width_(width), height_(height) {
+    if (width <= 0 || height <= 0)
+      throw std::invalid_argument("frames '" + dir_.string() + "': size " + std::to_string(width) + "x" +
+                                  std::to_string(height) + " (width and height must be at least 1)");
+    std::error_code ec;
+    std::filesystem::create_directories(dir_, ec);
+    if (ec || !std::filesystem::is_directory(dir_))
+      throw std::runtime_error("cannot create the frame folder '" + dir_.string() + "'" +
+                               (ec ? ": " + ec.message() : ": a file of that name exists"));
+  }
+  void write(const Image& frame) override {
+    if (frame.width != width_ || frame.height != height_)
+      throw std::invalid_argument("frames '" + dir_.string() + "': a " + std::to_string(frame.width) + "x" +
+                                  std::to_string(frame.height) + " frame among " + std::to_string(width_) + "x" +
+                                  std::to_string(height_) + " ones");
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%06d.png", frames_);
+    write_png(dir_ / name, frame);
+    ++frames_;
+  }
+  void finish() override {}
+  int frames() const override { return frames_; }
+  std::string describe() const override { return dir_.string() + "/ (PNG frames)"; }
+
+ private:
+  std::filesystem::path dir_;
+  int width_, height_;
+  int frames_ = 0;
+};
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string caption(const tasks::Env& env, int episode, int episodes, int step, double reward, bool success,
+                    bool stepped) {
+  std::ostringstream s;
+  s << env.spec().id << "   episode " << episode + 1 << '/' << episodes << "   step " << step << '/'
+    << env.spec().max_episode_steps;
+  if (stepped) s << "   reward " << std::fixed << std::setprecision(2) << reward << "   success " << (success ? "yes" : "no");
+  return s.str();
+}
+
+}  // namespace
+
+std::unique_ptr<FrameSink> open_frame_sink(const std::string& out, int width, int height, double fps,
+                                           const VideoOptions& video) {
+  if (out.empty()) throw std::invalid_argument("no output path (FILE.mp4 or DIR/)");
+  std::string lower = out;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ends_with(lower, ".mp4")) return std::make_unique<Mp4Sink>(out, width, height, fps, video);
+  if (out.back() == '/' || std::filesystem::is_directory(out))
+    return std::make_unique<PngDirectorySink>(out.back() == '/' ? out.substr(0, out.find_last_not_of('/') + 1) : out,
+                                              width, height);
+  throw std::invalid_argument("output '" + out + "': give FILE.mp4 for a video or DIR/ (a trailing slash) for PNG frames");
+}
+
+double default_frame_rate(const tasks::Env& env) {
+  const double dt = env.world().scene().timestep * env.spec().substeps;
+  return dt > 0 ? 1.0 / dt : kFallbackFrameRate;
+}
+
+void render_env_frame(Renderer& renderer, const tasks::Env& env, const physics::Camera& camera, Image& out) {
+  std::vector<Marker> markers;
+  for (const tasks::GoalMarker& g : env.goal_markers()) markers.push_back({g.pose, g.shape});
+  renderer.render(env.world(), camera, markers, out);
+}
+
+std::vector<EpisodeSummary> render_episodes(tasks::Env& env, tasks::Policy& policy, Renderer& renderer,
+                                            const EpisodeRenderOptions& options, FrameSink& sink) {
+  if (options.episodes < 1) throw std::invalid_argument("render: episodes " + std::to_string(options.episodes) + " (at least 1)");
+  const double aspect = static_cast<double>(renderer.width()) / renderer.height();
+  // Resolved once, before the first reset: an unknown camera fails before any work.
+  std::optional<physics::Camera> camera;
+  if (!options.camera.empty() && options.camera != "auto")
+    camera = options.camera_overrides.apply(camera_by_name(env.world(), options.camera, aspect));
+  std::vector<EpisodeSummary> summaries;
+  Image frame;
+  for (int e = 0; e < options.episodes; ++e) {
+    const std::uint64_t seed = options.seed + static_cast<std::uint64_t>(e);
+    tasks::Observation observation = env.reset(seed);
+    policy.reset(seed);
+    // "auto" and scenes without cameras frame what is there at the start of each episode.
+    const physics::Camera view =
+        camera ? *camera : options.camera_overrides.apply(camera_by_name(env.world(), options.camera, aspect));
+    auto emit = [&](int step, double reward, bool success, bool stepped) {
+      render_env_frame(renderer, env, view, frame);
+      if (options.overlay) draw_caption(frame, caption(env, e, options.episodes, step, reward, success, stepped));
+      sink.write(frame);
+    };
+    emit(0, 0.0, false, false);
+    EpisodeSummary summary;
+    while (true) {
+      const tasks::StepResult r = env.step(policy.act(observation));
+      summary.ret += r.reward;
+      ++summary.length;
+      summary.success = r.is_success;
+      emit(summary.length, r.reward, r.is_success, true);
+      observation = r.observation;
+      if (r.terminated || r.truncated) break;
+    }
+    summaries.push_back(summary);
+  }
+  return summaries;
+}
+
+}  // namespace goalbench::render
