@@ -1,4 +1,4 @@
-# apps: the `goalbench` command line (list, rollout, bench physics, compare).
+# apps: the `goalbench` command line (list, rollout, train, eval, plot, bench, compare).
 # goalbench_cli holds the parsing and the commands, so the tests can run them in-process
 # (run_cli with string streams); the executable is a thin main around it.
 add_library(goalbench_cli
@@ -8,11 +8,17 @@ add_library(goalbench_cli
   cli/actions_csv.cpp
   cli/bench_physics.cpp
   cli/compare.cpp
-  cli/text_table.cpp)
+  cli/text_table.cpp
+  cli/render.cpp
+  cli/bench_render.cpp
+  cli/policy.cpp
+  cli/plot_script.cpp
+  cli/train.cpp
+  cli/plot.cpp)
 target_include_directories(goalbench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(goalbench_cli
-  PUBLIC goalbench_tasks
-  PRIVATE goalbench_reference CLI11::CLI11 nlohmann_json::nlohmann_json)
+  PUBLIC goalbench_tasks goalbench_learner goalbench_curriculum
+  PRIVATE goalbench_reference goalbench_render CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_features(goalbench_cli PUBLIC cxx_std_20)
 # compare --out runs scripts/plot_divergence.py from the source tree.
 target_compile_definitions(goalbench_cli PRIVATE GOALBENCH_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")

@@ -1,10 +1,14 @@
 // Internal to goalbench_cli: the commands behind the parser, and the errors they report.
 #pragma once
 
+#include "goalbench/curriculum/curriculum.hpp"
+#include "goalbench/learner/trainer.hpp"
 #include "goalbench/tasks/env.hpp"
 
 #include <cstdint>
+#include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <stdexcept>
@@ -62,6 +66,88 @@ struct CompareOptions {
   std::string out_dir;  // empty: none
 };
 int run_compare(const CompareOptions& options, std::ostream& out, std::ostream& err);
+
+// random | zero | scripted | a run directory (its trained policy). Throws UsageError for others.
+std::unique_ptr<tasks::Policy> make_policy(const std::string& name, const tasks::TaskSpec& spec);
+
+struct TrainCommandOptions {
+  learner::TrainOptions train;
+  curriculum::CurriculumOptions curriculum;
+  std::string out_dir;
+  bool resume = false;
+  bool steps_given = false;
+  bool quiet = false;
+  std::int64_t video_every = 0;  // environment steps between evaluation videos; 0: none
+  std::string video_camera;      // "" : the task's default view
+};
+int run_train(const TrainCommandOptions& options, std::ostream& out, std::ostream& err);
+
+struct EvalOptions {
+  std::string run_dir;
+  int episodes = 100;
+  std::uint64_t seed = 1000000000;
+  std::string backend;  // empty: the run's
+  bool json = false;
+};
+int run_eval(const EvalOptions& options, std::ostream& out, std::ostream& err);
+
+struct BenchLearnerOptions {
+  int updates = 200;
+  bool json = false;
+};
+int run_bench_learner(const BenchLearnerOptions& options, std::ostream& out, std::ostream& err);
+
+struct PlotOptions {
+  std::vector<std::string> run_dirs;
+  std::string out;
+  std::string title;
+};
+int run_plot(const PlotOptions& options, std::ostream& out, std::ostream& err);
+
+// Runs PYTHON scripts/<script_name> --out OUTPUT.tmp.EXT OPTIONS... INPUTS... (PYTHON: $GOALBENCH_PYTHON or
+// /usr/bin/python3, which has matplotlib), then renames the image to OUTPUT. Throws
+// std::runtime_error naming the command and why if it cannot run, fails or writes nothing; no
+// file is left under OUTPUT then.
+void run_plot_script(const std::string& script_name, const std::filesystem::path& output,
+                     const std::vector<std::string>& inputs, const std::vector<std::string>& options = {});
+
+// A free camera: each field given replaces the chosen camera's (render, bench render).
+struct FreeCameraOptions {
+  std::vector<double> lookat;  // empty or X, Y, Z
+  std::optional<double> distance, azimuth, elevation;
+};
+
+struct RenderCommandOptions {
+  std::string task;
+  std::string policy = "scripted";  // random | zero | scripted | a run directory
+  int episodes = 1;
+  std::uint64_t seed = 0;
+  std::string out;  // FILE.mp4 or DIR/
+  int width = 640;
+  int height = 480;
+  double fps = 0.0;  // 0: the task's control rate
+  std::string camera;
+  FreeCameraOptions free_camera;
+  std::string backend;
+  bool no_overlay = false;
+  int samples = 4;  // MSAA samples
+  bool no_shadows = false;
+  bool json = false;
+};
+int run_render(const RenderCommandOptions& options, std::ostream& out, std::ostream& err);
+
+struct BenchRenderOptions {
+  std::string task = "FetchPush-v1";  // or "all"
+  int frames = 300;
+  int width = 640;
+  int height = 480;
+  std::string camera;
+  std::uint64_t seed = 0;
+  int samples = 4;  // MSAA samples
+  bool no_shadows = false;
+  bool json = false;
+};
+int run_bench_render(const BenchRenderOptions& options, std::ostream& out, std::ostream& err);
 
 // An open-loop action file: episode -> its actions in t order.
 struct ActionTable {

@@ -12,11 +12,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <spawn.h>
-#include <sys/wait.h>
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -34,8 +29,6 @@
 #ifndef GOALBENCH_SCRIPTS_DIR
 #error "GOALBENCH_SCRIPTS_DIR must be defined (apps/CMakeLists.txt)"
 #endif
-
-extern char** environ;
 
 namespace goalbench::cli {
 namespace {
@@ -91,13 +84,6 @@ std::vector<std::string> unique_labels(const std::vector<std::string>& names) {
     labels.push_back(n > 1 ? names[i] + "_" + std::to_string(i + 1) : names[i]);
   }
   return labels;
-}
-
-std::unique_ptr<tasks::Policy> make_policy(const std::string& name, const std::string& task, int action_dim) {
-  if (name == "scripted") return tasks::make_scripted_policy(task);
-  if (name == "random") return tasks::make_random_policy(action_dim);
-  if (name == "zero") return tasks::make_zero_policy(action_dim);
-  throw UsageError("unknown policy '" + name + "' (known: scripted, random, zero)");
 }
 
 // One recorded episode of the first backend: its actions and the achieved goal after reset (index
@@ -220,7 +206,7 @@ TaskResult compare_task(const std::string& id, const std::vector<std::string>& b
     tasks::EnvOptions env_options;
     env_options.backend = backends[b];
     const auto env = tasks::make_env(id, env_options);
-    const auto policy = make_policy(o.policy, id, env->spec().action_dim);
+    const auto policy = make_policy(o.policy, env->spec());
     BackendResult result;
     result.backend = backends[b];
     result.label = labels[b];
@@ -398,89 +384,6 @@ void write_atomically(const fs::path& path, const std::string& content) {
   }
 }
 
-std::string shell_quote(const std::string& s) {
-  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./=:,+") ==
-                        std::string::npos)
-    return s;
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-std::string last_line(const fs::path& log) {
-  std::ifstream in(log);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!trim(line).empty()) last = trim(line);
-  return last;
-}
-
-// Runs PYTHON scripts/plot_divergence.py --out DIR/divergence.png.tmp CSV..., then renames the PNG
-// into place. Throws std::runtime_error naming the command if it cannot run or fails.
-void plot(const fs::path& dir, const std::vector<fs::path>& csvs) {
-  const char* python_env = std::getenv("GOALBENCH_PYTHON");
-  const std::string python = python_env && *python_env ? python_env : "/usr/bin/python3";
-  const fs::path script = fs::path(GOALBENCH_SCRIPTS_DIR) / "plot_divergence.py";
-  const fs::path png = dir / "divergence.png";
-  const fs::path tmp = dir / "divergence.png.tmp";
-  const fs::path log = dir / "divergence.png.log";
-
-  std::vector<std::string> args{python, script.string(), "--out", tmp.string()};
-  for (const auto& c : csvs) args.push_back(c.string());
-  std::string command;
-  for (const auto& a : args) {
-    if (!command.empty()) command += ' ';
-    command += shell_quote(a);
-  }
-
-  auto cleanup = [&] {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    fs::remove(log, ec);
-  };
-  auto fail = [&](const std::string& why) {
-    cleanup();
-    std::error_code ignored;
-    fs::remove(png, ignored);  // a plot of an earlier run would not match the new files
-    throw std::runtime_error("plot failed: '" + command + "' " + why + " (the other files in '" + dir.string() +
-                             "' were written)");
-  };
-
-  std::error_code ec;
-  if (!fs::is_regular_file(script, ec)) fail("cannot run: no script '" + script.string() + "'");
-
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  posix_spawn_file_actions_addclose(&actions, STDIN_FILENO);
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, python.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawned != 0) fail(std::string("cannot run: ") + std::strerror(spawned));
-
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) fail(std::string("cannot wait for it: ") + std::strerror(errno));
-  }
-  const std::string output = last_line(log);
-  std::string detail;
-  if (!output.empty()) detail.append(": ").append(output);
-  if (WIFSIGNALED(status)) fail("was killed by signal " + std::to_string(WTERMSIG(status)) + detail);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    fail(code == 127 && output.empty() ? "cannot run: exit status 127 (no such program?)"
-                                       : "exited with status " + std::to_string(code) + detail);
-  }
-  if (!fs::is_regular_file(tmp, ec)) fail("wrote no image" + detail);
-  fs::rename(tmp, png, ec);
-  if (ec) fail("ran, but renaming '" + tmp.string() + "' to '" + png.string() + "' failed: " + ec.message());
-  cleanup();
-}
-
 }  // namespace
 
 int run_compare(const CompareOptions& o, std::ostream& out, std::ostream& err) {
@@ -518,7 +421,13 @@ int run_compare(const CompareOptions& o, std::ostream& out, std::ostream& err) {
   out.flush();
 
   if (!o.out_dir.empty()) {
-    plot(dir, csvs);
+    std::vector<std::string> inputs;
+    for (const auto& c : csvs) inputs.push_back(c.string());
+    try {
+      run_plot_script("plot_divergence.py", dir / "divergence.png", inputs);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(std::string(e.what()) + " (the other files in '" + dir.string() + "' were written)");
+    }
     err << "goalbench: wrote compare.md, compare.json, " << csvs.size() << " divergence CSV"
         << (csvs.size() == 1 ? "" : "s") << " and divergence.png in '" << dir.string() << "'\n";
   }

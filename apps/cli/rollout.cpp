@@ -105,14 +105,8 @@ int run_rollout(const RolloutOptions& o, std::ostream& out, std::ostream& err) {
         throw std::runtime_error("actions file '" + o.actions + "' has no actions for episode " + std::to_string(e) +
                                  " (it has episodes " + std::to_string(table.episodes.begin()->first) + ".." +
                                  std::to_string(table.episodes.rbegin()->first) + ")");
-  } else if (o.policy == "random") {
-    policy = tasks::make_random_policy(spec.action_dim);
-  } else if (o.policy == "zero") {
-    policy = tasks::make_zero_policy(spec.action_dim);
-  } else if (o.policy == "scripted") {
-    policy = tasks::make_scripted_policy(o.task);
   } else {
-    throw UsageError("unknown policy '" + o.policy + "' (known: random, zero, scripted)");
+    policy = make_policy(o.policy, spec);
   }
 
   std::unique_ptr<TraceWriter> trace;

@@ -142,7 +142,7 @@ TEST(Compare, AFailedPlotNamesTheCommandAndKeepsTheOtherFiles) {
   for (const char* name : {"compare.md", "compare.json", "divergence_FetchReach-v1.csv"})
     EXPECT_TRUE(fs::is_regular_file(dir / name)) << name;
   EXPECT_FALSE(fs::exists(dir / "divergence.png"));
-  EXPECT_FALSE(fs::exists(dir / "divergence.png.tmp"));
+  EXPECT_FALSE(fs::exists(dir / "divergence.tmp.png"));
 }
 
 TEST(Compare, ASingleBackendIsAUsageError) {

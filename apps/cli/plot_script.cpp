@@ -1,0 +1,107 @@
+// Plots are drawn by matplotlib scripts in scripts/, run as a child process; this runs one.
+#include "commands.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+extern char** environ;
+
+namespace goalbench::cli {
+namespace fs = std::filesystem;
+namespace {
+
+std::string shell_quote(const std::string& s) {
+  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./=:,+") ==
+                        std::string::npos)
+    return s;
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string last_line(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    const auto b = line.find_first_not_of(" \t\r"), e = line.find_last_not_of(" \t\r");
+    if (b != std::string::npos) last = line.substr(b, e - b + 1);
+  }
+  return last;
+}
+
+}  // namespace
+
+void run_plot_script(const std::string& script_name, const fs::path& output, const std::vector<std::string>& inputs,
+                     const std::vector<std::string>& options) {
+  const char* python_env = std::getenv("GOALBENCH_PYTHON");
+  const std::string python = python_env && *python_env ? python_env : "/usr/bin/python3";
+  const fs::path script = fs::path(GOALBENCH_SCRIPTS_DIR) / script_name;
+  // The temporary keeps the extension: matplotlib picks the format from it.
+  const fs::path tmp = output.parent_path() / (output.stem().string() + ".tmp" + output.extension().string());
+  const fs::path log = output.string() + ".log";
+
+  std::vector<std::string> args{python, script.string(), "--out", tmp.string()};
+  args.insert(args.end(), options.begin(), options.end());
+  args.insert(args.end(), inputs.begin(), inputs.end());
+  std::string command;
+  for (const auto& a : args) {
+    if (!command.empty()) command += ' ';
+    command += shell_quote(a);
+  }
+
+  auto cleanup = [&] {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    fs::remove(log, ec);
+  };
+  auto fail = [&](const std::string& why) {
+    cleanup();
+    std::error_code ignored;
+    fs::remove(output, ignored);  // a plot of earlier data would not match the new files
+    throw std::runtime_error("plot failed: '" + command + "' " + why);
+  };
+
+  std::error_code ec;
+  if (!fs::is_regular_file(script, ec)) fail("cannot run: no script '" + script.string() + "'");
+
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  posix_spawn_file_actions_addclose(&actions, STDIN_FILENO);
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, python.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) fail(std::string("cannot run: ") + std::strerror(spawned));
+
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) fail(std::string("cannot wait for it: ") + std::strerror(errno));
+  }
+  const std::string printed = last_line(log);
+  std::string detail;
+  if (!printed.empty()) detail.append(": ").append(printed);
+  if (WIFSIGNALED(status)) fail("was killed by signal " + std::to_string(WTERMSIG(status)) + detail);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    fail(code == 127 && printed.empty() ? "cannot run: exit status 127 (no such program?)"
+                                        : "exited with status " + std::to_string(code) + detail);
+  }
+  if (!fs::is_regular_file(tmp, ec)) fail("wrote no image" + detail);
+  fs::rename(tmp, output, ec);
+  if (ec) fail("ran, but renaming '" + tmp.string() + "' to '" + output.string() + "' failed: " + ec.message());
+  cleanup();
+}
+
+}  // namespace goalbench::cli

@@ -1,0 +1,170 @@
+// goalbench train / eval / plot / bench learner, and trained policies in rollout.
+#include "run_cli.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <algorithm>
+#include <fstream>
+
+namespace goalbench::cli::testing {
+namespace {
+namespace fs = std::filesystem;
+
+Result train_small(const fs::path& dir, const std::string& steps = "200") {
+  return run({"train", "--task", "FetchReach-v1", "--steps", steps, "--seed", "2", "--out", dir.string(), "--hidden", "32",
+              "32", "--batch-size", "32", "--eval-every", "100", "--eval-episodes", "2", "--quiet"});
+}
+
+TEST(TrainCommand, WritesARunAndEvaluatesIt) {
+  TempDir tmp("goalbench_train");
+  const fs::path run_dir = tmp / "run";
+  const Result r = train_small(run_dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("FetchReach-v1 (SAC+HER, random, seed 2): success"), std::string::npos) << r.out;
+  std::ifstream config(run_dir / "config.json");
+  const nlohmann::json j = nlohmann::json::parse(config);
+  EXPECT_EQ(j["task"], "FetchReach-v1");
+  EXPECT_EQ(j["her"], true);
+  EXPECT_EQ(j["sac"]["hidden"], nlohmann::json({32, 32}));
+  EXPECT_EQ(j["curriculum"]["method"], "random");
+
+  const Result e = run({"eval", "--run", run_dir.string(), "--episodes", "3", "--json"});
+  ASSERT_EQ(e.code, 0) << e.err;
+  const nlohmann::json ej = nlohmann::json::parse(e.out);
+  EXPECT_EQ(ej["task"], "FetchReach-v1");
+  EXPECT_EQ(ej["episodes"], 3);
+  EXPECT_GE(ej["success_rate"].get<double>(), 0.0);
+  EXPECT_LE(ej["success_rate"].get<double>(), 1.0);
+
+  // rollout and the MuJoCo backend take the trained policy too.
+  const Result ro = run({"rollout", "--task", "FetchReach-v1", "--policy", run_dir.string(), "--episodes", "2", "--json"});
+  ASSERT_EQ(ro.code, 0) << ro.err;
+  EXPECT_EQ(nlohmann::json::parse(ro.out)["episodes"].size(), 2u);
+  const Result em = run({"eval", "--run", run_dir.string(), "--episodes", "2", "--backend", "mujoco", "--json"});
+  ASSERT_EQ(em.code, 0) << em.err;
+  EXPECT_EQ(nlohmann::json::parse(em.out)["backend"], "mujoco");
+  EXPECT_EQ(nlohmann::json::parse(em.out)["trained_on_backend"], "bullet");
+
+  // compare runs the trained policy on each backend (sim-to-sim transfer).
+  const Result c = run({"compare", "--task", "FetchReach-v1", "--backends", "bullet,mujoco", "--policy", run_dir.string(),
+                        "--episodes", "1", "--json"});
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_EQ(nlohmann::json::parse(c.out)["tasks"][0]["backends"].size(), 2u);
+
+  // A policy for another task is refused, naming both.
+  const Result wrong = run({"rollout", "--task", "FetchPush-v1", "--policy", run_dir.string()});
+  EXPECT_EQ(wrong.code, 1);
+  EXPECT_NE(wrong.err.find("trained on FetchReach-v1, not on FetchPush-v1"), std::string::npos) << wrong.err;
+}
+
+TEST(TrainCommand, ResumesAndRefusesToOverwrite) {
+  TempDir tmp("goalbench_train");
+  const fs::path run_dir = tmp / "run";
+  ASSERT_EQ(train_small(run_dir, "100").code, 0);
+  const Result again = train_small(run_dir, "100");
+  EXPECT_EQ(again.code, 1);
+  EXPECT_NE(again.err.find("already holds a run"), std::string::npos) << again.err;
+  const Result resumed = run({"train", "--out", run_dir.string(), "--resume", "--steps", "200", "--quiet"});
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("resuming"), std::string::npos);
+  std::ifstream metrics(run_dir / "metrics.csv");
+  int lines = 0;
+  for (std::string line; std::getline(metrics, line);) ++lines;
+  EXPECT_EQ(lines, 3);  // header, 100, 200
+}
+
+TEST(TrainCommand, TakesACurriculum) {
+  TempDir tmp("goalbench_train");
+  const fs::path run_dir = tmp / "run";
+  const Result r = run({"train", "--task", "FetchReach-v1", "--steps", "100", "--out", run_dir.string(), "--hidden", "16",
+                        "--batch-size", "16", "--eval-every", "100", "--eval-episodes", "1", "--method", "vdiff-r",
+                        "--resample-every", "5", "--candidates", "20", "--fit-rate", "4", "--alp-after", "8",
+                        "--lp-values", "online", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream config(run_dir / "config.json");
+  const nlohmann::json c = nlohmann::json::parse(config)["curriculum"];
+  EXPECT_EQ(c["method"], "vdiff-r");
+  EXPECT_EQ(c["resample_every"], 5);
+  EXPECT_EQ(c["candidates"], 20);
+  EXPECT_EQ(c["fit_rate"], 4);
+  EXPECT_EQ(c["alp_after"], 8);
+  EXPECT_EQ(c["lp_values"], "online");
+  const Result bad = run({"train", "--task", "FetchReach-v1", "--out", (tmp / "bad").string(), "--method", "goalgan"});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("goalgan"), std::string::npos) << bad.err;
+  const Result far = run({"train", "--task", "FetchReach-v1", "--out", (tmp / "far").string(), "--method", "random-r",
+                          "--resample-every", "80", "--quiet"});
+  EXPECT_EQ(far.code, 1);
+  EXPECT_NE(far.err.find("--resample-every 80"), std::string::npos) << far.err;
+}
+
+TEST(TrainCommand, WritesEvaluationVideos) {
+  TempDir tmp("goalbench_train");
+  const fs::path run_dir = tmp / "run";
+  const Result r = run({"train", "--task", "FetchReach-v1", "--steps", "300", "--out", run_dir.string(), "--hidden", "16",
+                        "--batch-size", "16", "--eval-every", "100", "--eval-episodes", "1", "--video-every", "200",
+                        "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  // Evaluations at 100, 200, 300: videos at the first past each multiple of 200.
+  std::vector<std::string> videos;
+  for (const auto& e : fs::directory_iterator(run_dir / "videos")) videos.push_back(e.path().filename().string());
+  std::sort(videos.begin(), videos.end());
+  EXPECT_EQ(videos, (std::vector<std::string>{"eval_000000200.mp4"}));
+  EXPECT_GT(fs::file_size(run_dir / "videos" / "eval_000000200.mp4"), 1000u);
+  const Result bad = run({"train", "--task", "FetchReach-v1", "--out", (tmp / "bad").string(), "--video-every", "100",
+                          "--video-camera", "ceiling", "--quiet"});
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("ceiling"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(tmp / "bad")) << "nothing written for a bad camera";
+}
+
+TEST(TrainCommand, ErrorsNameTheProblem) {
+  TempDir tmp("goalbench_train");
+  Result r = run({"train", "--task", "NoSuchTask-v0", "--out", (tmp / "x").string(), "--quiet"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("NoSuchTask-v0"), std::string::npos) << r.err;
+  r = run({"eval", "--run", tmp.path().string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("not a run directory"), std::string::npos) << r.err;
+  r = run({"rollout", "--task", "FetchReach-v1", "--policy", "no-such-policy"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unknown policy 'no-such-policy'"), std::string::npos) << r.err;
+}
+
+TEST(PlotCommand, DrawsLearningCurvesOverSeeds) {
+  TempDir tmp("goalbench_plot");
+  std::vector<std::string> args{"plot"};
+  for (const char* seed : {"1", "2"}) {
+    const fs::path dir = tmp / (std::string("seed") + seed);
+    ASSERT_EQ(run({"train", "--task", "FetchReach-v1", "--steps", "200", "--seed", seed, "--out", dir.string(), "--hidden",
+                   "16", "--batch-size", "16", "--eval-every", "100", "--eval-episodes", "2", "--quiet"})
+                  .code,
+              0);
+    args.push_back(dir.string());
+  }
+  const fs::path png = tmp / "curve.png";
+  args.insert(args.end(), {"--out", png.string()});
+  const Result r = run(args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_TRUE(fs::is_regular_file(png));
+  std::ifstream f(png, std::ios::binary);
+  char magic[8];
+  f.read(magic, 8);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+  for (const auto& e : fs::directory_iterator(tmp.path()))
+    EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+TEST(BenchLearner, ReportsUpdatesPerSecondAndFlops) {
+  const Result r = run({"bench", "learner", "--updates", "3", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["updates_per_s"].get<double>(), 0.0);
+  // 3x256 networks on 25 + 3 + 4 inputs: (4 actor + 12 critic passes) x ~140k MACs x 2 x 256.
+  EXPECT_NEAR(j["mflop_per_update"].get<double>(), 1144.5, 1.0);
+}
+
+}  // namespace
+}  // namespace goalbench::cli::testing
