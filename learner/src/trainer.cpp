@@ -496,6 +496,7 @@ void Trainer::run(std::ostream* progress, bool live) {
       rows_.push_back(row);
       append_metrics_row(row);
       write_checkpoint(now);
+      if (evaluation_hook_) evaluation_hook_(row);
       if (progress && !live)
         *progress << spec_.id << "  steps " << env_steps_ << "  updates " << updates_ << "  success " << row.success_rate
                   << "  " << std::fixed << std::setprecision(0) << row.env_steps_per_s << " steps/s  "
@@ -571,19 +572,22 @@ namespace {
 
 class TrainedPolicy final : public tasks::Policy {
  public:
-  explicit TrainedPolicy(std::unique_ptr<Sac> agent) : agent_(std::move(agent)) {}
+  explicit TrainedPolicy(const Sac& agent, std::unique_ptr<Sac> owned = nullptr) : agent_(agent), owned_(std::move(owned)) {}
   tasks::Vector act(const tasks::Observation& o) override {
-    const Eigen::MatrixXf a = agent_->act(o.observation.transpose(), o.desired_goal.transpose(), true, rng_, scratch_);
+    const Eigen::MatrixXf a = agent_.act(o.observation.transpose(), o.desired_goal.transpose(), true, rng_, scratch_);
     return a.col(0).cast<double>();
   }
 
  private:
-  std::unique_ptr<Sac> agent_;
+  const Sac& agent_;
+  std::unique_ptr<Sac> owned_;
   std::mt19937_64 rng_;
   Sac::ActingScratch scratch_;
 };
 
 }  // namespace
+
+std::unique_ptr<tasks::Policy> agent_policy(const Sac& agent) { return std::make_unique<TrainedPolicy>(agent); }
 
 std::unique_ptr<tasks::Policy> load_policy(const std::string& run_dir, const tasks::TaskSpec& spec) {
   const TrainOptions o = read_run_config(run_dir);
@@ -596,7 +600,8 @@ std::unique_ptr<tasks::Policy> load_policy(const std::string& run_dir, const tas
   auto agent = std::make_unique<Sac>(dimensions_of(spec), o.sac, 0);
   agent->load_policy(in);
   if (in.remaining() != 0) in.fail(std::to_string(in.remaining()) + " unexpected trailing bytes");
-  return std::make_unique<TrainedPolicy>(std::move(agent));
+  const Sac& ref = *agent;
+  return std::make_unique<TrainedPolicy>(ref, std::move(agent));
 }
 
 }  // namespace goalbench::learner

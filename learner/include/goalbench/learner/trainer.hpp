@@ -93,6 +93,9 @@ class Trainer {
   // otherwise one line per evaluation; null for silence.
   void run(std::ostream* progress = nullptr, bool live = false);
 
+  // Called after each evaluation's row and checkpoint are written (e.g. to draw a video).
+  void set_evaluation_hook(std::function<void(const EvalRow&)> hook) { evaluation_hook_ = std::move(hook); }
+
   const TrainOptions& options() const { return options_; }
   const Sac& agent() const { return *agent_; }
   const ReplayBuffer& buffer() const { return *buffer_; }
@@ -127,8 +130,11 @@ class Trainer {
   double loss_critic_ = 0, loss_actor_ = 0;
   std::int64_t loss_count_ = 0, train_successes_ = 0, train_episodes_ = 0;
   GoalStatistics goal_stats_;
+  std::function<void(const EvalRow&)> evaluation_hook_;
 };
 
+// The agent's deterministic policy (its mean action), referring to the agent (which must outlive it).
+std::unique_ptr<tasks::Policy> agent_policy(const Sac& agent);
 // A trained policy read from a run directory's policy.bin: deterministic (the mean action).
 // Throws std::runtime_error naming the file for a missing, corrupt or mismatched policy.
 std::unique_ptr<tasks::Policy> load_policy(const std::string& run_dir, const tasks::TaskSpec& spec);
