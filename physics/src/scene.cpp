@@ -33,6 +33,12 @@ int Articulation::link_index(const std::string& link_name) const {
   return -1;
 }
 
+int Articulation::require_link(const std::string& link_name) const {
+  const int i = link_index(link_name);
+  if (i < 0) throw std::invalid_argument("articulation '" + name + "' has no link '" + link_name + "'");
+  return i;
+}
+
 int Articulation::joint_index(const std::string& joint_name) const {
   for (std::size_t i = 1; i < links.size(); ++i)
     if (links[i].joint.name == joint_name) return static_cast<int>(i);

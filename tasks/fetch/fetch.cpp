@@ -36,12 +36,6 @@ const physics::Articulation& fetch_robot() {
   return robot;
 }
 
-int require_link(const physics::Articulation& a, const std::string& name) {
-  const int i = a.link_index(name);
-  if (i < 0) throw std::runtime_error("fetch.urdf: no link '" + name + "'");
-  return i;
-}
-
 Shape make_shape(ShapeType type, const Vec3& size, const physics::Material& material,
                  std::array<float, 4> rgba, const std::string& name) {
   Shape s;
@@ -106,7 +100,7 @@ void add_cameras(physics::Scene& scene, const FetchConfig& config, const Vec3& t
   const physics::Articulation& robot = scene.articulations.front();
   std::vector<double> q;
   for (const physics::Link& link : robot.links) q.push_back(link.joint.initial_position);
-  const Vec3 gripper_start = robots::forward_kinematics(robot, q)[require_link(robot, "grip")].position +
+  const Vec3 gripper_start = robots::forward_kinematics(robot, q)[robot.require_link("grip")].position +
                              kSettleOffset + Vec3(0, 0, config.gripper_extra_height);
   const double reach = config.puck ? 1.3 : 1.0;  // the Slide table is 2.5 times as long
   auto camera = [](std::string name, const Vec3& lookat, double distance, double azimuth, double elevation) {
@@ -156,7 +150,7 @@ physics::Scene FetchEnv::build_scene() const {
   physics::Articulation robot = fetch_robot();
   robot.name = "robot0";
   robot.base_pose.position = kBaseOffset + Vec3(config_.base_slide_x, 0, 0);
-  const int gripper = require_link(robot, "gripper_link");
+  const int gripper = robot.require_link("gripper_link");
   // The reference's torso (damping 1e7) and head never move in these tasks and nothing observes
   // them: fixed joints here, at their model pose, save the solver their rows.
   for (const char* joint : {"torso_lift_joint", "head_pan_joint", "head_tilt_joint"})
@@ -164,7 +158,7 @@ physics::Scene FetchEnv::build_scene() const {
   // The reference's gripper class: stiffer finger limits (solreflimit 0.01 1, solimplimit 0.99 ...).
   // Its finger pads also have condim 4: torsional friction.
   for (const char* finger : {"l_gripper_finger_link", "r_gripper_finger_link"}) {
-    physics::Link& link = robot.links[require_link(robot, finger)];
+    physics::Link& link = robot.links[robot.require_link(finger)];
     link.joint.limit_softness = {0.01, 1.0, 0.99};
     for (physics::Shape& shape : link.collision) shape.material.contact_dims = 4;
   }
@@ -232,7 +226,7 @@ physics::Scene FetchEnv::build_scene() const {
       physics::PositionServo servo;
       servo.name = finger;
       servo.articulation = 0;
-      servo.link = require_link(robot, finger);
+      servo.link = robot.require_link(finger);
       servo.kp = 30000;
       servo.control_range = {0.0, 0.2};
       scene.servos.push_back(servo);
@@ -244,10 +238,10 @@ physics::Scene FetchEnv::build_scene() const {
 
 void FetchEnv::settle_initial_state() {
   const auto& robot = world().scene().articulations[robot_];
-  gripper_link_ = require_link(robot, "gripper_link");
-  grip_link_ = require_link(robot, "grip");
-  r_finger_ = require_link(robot, "r_gripper_finger_link");
-  l_finger_ = require_link(robot, "l_gripper_finger_link");
+  gripper_link_ = robot.require_link("gripper_link");
+  grip_link_ = robot.require_link("grip");
+  r_finger_ = robot.require_link("r_gripper_finger_link");
+  l_finger_ = robot.require_link("l_gripper_finger_link");
   object_ = world().scene().body_index("object0");
 
   // The weld holds the gripper where it is until the settling target is set.

@@ -46,12 +46,6 @@ const physics::Articulation& panda_robot() {
   return robot;
 }
 
-int require_link(const physics::Articulation& a, const std::string& name) {
-  const int i = a.link_index(name);
-  if (i < 0) throw std::runtime_error("panda.urdf: no link '" + name + "'");
-  return i;
-}
-
 Shape make_shape(ShapeType type, const Vec3& size, double friction, std::array<float, 4> rgba, const std::string& name) {
   Shape s;
   s.type = type;
@@ -131,9 +125,9 @@ std::vector<PandaConfig> all_configs() {
 PandaEnv::PandaEnv(const PandaConfig& config, const EnvOptions& options) : Env(make_spec(config), options), config_(config) {
   const physics::Scene scene = build_scene();
   const physics::Articulation& robot = scene.articulations[0];
-  ee_link_ = require_link(robot, "panda_grasptarget");
-  left_finger_ = require_link(robot, "panda_leftfinger");
-  right_finger_ = require_link(robot, "panda_rightfinger");
+  ee_link_ = robot.require_link("panda_grasptarget");
+  left_finger_ = robot.require_link("panda_leftfinger");
+  right_finger_ = robot.require_link("panda_rightfinger");
   for (int j = 1; j <= kArmJoints; ++j) arm_links_.push_back(robot.joint_index("panda_joint" + std::to_string(j)));
   IkOptions ik_options;
   ik_options.rest = Eigen::Map<const Eigen::VectorXd>(kNeutral.data(), kArmJoints);
@@ -168,11 +162,11 @@ physics::Scene PandaEnv::build_scene() const {
   // takes initial positions as its model's reference configuration, qpos0, which moves the
   // kinematics' zero).
   for (const char* finger : {"panda_leftfinger", "panda_rightfinger"})
-    for (Shape& s : robot.links[require_link(robot, finger)].collision) s.material.contact_dims = 4;
+    for (Shape& s : robot.links[robot.require_link(finger)].collision) s.material.contact_dims = 4;
   std::vector<int> driven;
   for (int j = 1; j <= kArmJoints; ++j) driven.push_back(robot.joint_index("panda_joint" + std::to_string(j)));
-  driven.push_back(require_link(robot, "panda_leftfinger"));
-  driven.push_back(require_link(robot, "panda_rightfinger"));
+  driven.push_back(robot.require_link("panda_leftfinger"));
+  driven.push_back(robot.require_link("panda_rightfinger"));
   for (std::size_t k = 0; k < driven.size(); ++k) {
     physics::PositionServo servo;
     servo.name = robot.links[driven[k]].joint.name;

@@ -120,6 +120,8 @@ struct Articulation {
   bool self_collision = false;
 
   int link_index(const std::string& link_name) const;  // -1 if absent
+  // The link's index; throws std::invalid_argument naming the articulation and the link if absent.
+  int require_link(const std::string& link_name) const;
   int joint_index(const std::string& joint_name) const;  // link index of the joint's child, -1 if absent
 };
 
