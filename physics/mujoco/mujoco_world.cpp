@@ -115,14 +115,13 @@ MujocoWorld::MujocoWorld(const Scene& scene) : scene_(scene) {
   for (const std::string& name : c.weld_targets) weld_mocap_.push_back(m_->body_mocapid[id(mjOBJ_BODY, name)]);
   for (const TargetWeld& w : scene_.welds) weld_targets_.push_back(w.initial_target);
 
-  // Initial joint positions: the model's reference configuration too (mj_resetData returns there).
+  // Initial joint positions go into the state only: qpos0 is the configuration the body frames are
+  // given in (MuJoCo rotates a hinge by qpos - qpos0), so it must stay at q = 0 of the description.
   for (std::size_t k = 0; k < scene_.articulations.size(); ++k)
     for (std::size_t i = 1; i < scene_.articulations[k].links.size(); ++i) {
       const int j = link_joints_[k][i];
       if (j < 0) continue;
-      const double q = scene_.articulations[k].links[i].joint.initial_position;
-      m_->qpos0[m_->jnt_qposadr[j]] = q;
-      d_->qpos[m_->jnt_qposadr[j]] = q;
+      d_->qpos[m_->jnt_qposadr[j]] = scene_.articulations[k].links[i].joint.initial_position;
     }
   jacp_.resize(3 * std::max(1, m_->nv));
   jacr_.resize(3 * std::max(1, m_->nv));

@@ -158,9 +158,8 @@ physics::Scene PandaEnv::build_scene() const {
   physics::Articulation robot = panda_robot();
   robot.name = "panda";
   robot.base_pose.position = kBasePosition;
-  // Joint::initial_position stays 0: the neutral pose is written as a state (the MuJoCo backend
-  // takes initial positions as its model's reference configuration, qpos0, which moves the
-  // kinematics' zero).
+  // Joint::initial_position stays 0: the neutral pose is written as a state at every reset, as
+  // panda-gym's reset writes it.
   for (const char* finger : {"panda_leftfinger", "panda_rightfinger"})
     for (Shape& s : robot.links[robot.require_link(finger)].collision) s.material.contact_dims = 4;
   std::vector<int> driven;

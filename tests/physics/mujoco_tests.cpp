@@ -152,6 +152,19 @@ TEST(Mujoco, GeneratedMjcfLoadsAsWritten) {
   EXPECT_THROW(world->joint_position(0, 3), std::invalid_argument);
 }
 
+TEST(Mujoco, AnInitialJointPositionPosesTheLinkAsOnBullet) {
+  Scene s = testing::pendulum_scene(0.0, 0.0);
+  s.articulations[0].links[1].joint.initial_position = 0.7;
+  const auto bullet = make_world(s, "bullet");
+  const auto mujoco = make_world(s, "mujoco");
+  const FrameRef bob = FrameRef::of_link(0, 1);
+  EXPECT_DOUBLE_EQ(mujoco->joint_position(0, 1), 0.7);
+  EXPECT_LT((mujoco->frame_pose(bob).orientation.coeffs() - bullet->frame_pose(bob).orientation.coeffs()).norm(), 1e-9);
+  // The link is turned by 0.7 rad about y from its pose at q = 0.
+  const Quat expected(Eigen::AngleAxisd(0.7, Vec3::UnitY()));
+  EXPECT_LT(mujoco->frame_pose(bob).orientation.angularDistance(expected), 1e-9);
+}
+
 TEST(Mujoco, RestitutionIsRefusedWithTheShapeNamed) {
   Scene s;
   s.bodies.push_back(free_box("ball", Vec3(0, 0, 1)));
