@@ -104,16 +104,16 @@ void Sac::sample_policy(const Matrix& actor_output, std::mt19937_64* rng, Policy
   }
 }
 
-Sac::Matrix Sac::act(const RowMatrix& observations, const RowMatrix& goals, bool deterministic, std::mt19937_64& rng,
-                     ActingScratch& scratch) const {
+const Sac::Matrix& Sac::act(const Eigen::Ref<const RowMatrix>& observations, const Eigen::Ref<const RowMatrix>& goals,
+                            bool deterministic, std::mt19937_64& rng, ActingScratch& scratch) const {
   if (observations.cols() != dims_.observation || goals.cols() != dims_.goal || observations.rows() != goals.rows())
     throw std::invalid_argument("act(): observations and goals do not match the agent's dimensions");
-  const Matrix obs = observations.transpose().cast<float>();
-  actor_input(obs, goals, scratch.input);
-  const Matrix& out = actor_.forward(scratch.input, scratch.cache);
-  PolicySample sample;
-  sample_policy(out, deterministic ? nullptr : &rng, sample);
-  return sample.action;
+  scratch.input.resize(dims_.observation + dims_.goal, observations.rows());
+  // Observations in single precision, as the replay buffer stores them for training.
+  observation_normalizer_.normalize(observations.transpose().cast<float>(), scratch.input.topRows(dims_.observation));
+  goal_normalizer_.normalize(goals.transpose(), scratch.input.bottomRows(dims_.goal));
+  sample_policy(actor_.forward(scratch.input, scratch.cache), deterministic ? nullptr : &rng, scratch.sample);
+  return scratch.sample.action;
 }
 
 Sac::Matrix Sac::mean_actions(const Eigen::Ref<const Matrix>& observations, const RowMatrix& goals) const {

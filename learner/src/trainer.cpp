@@ -107,7 +107,7 @@ EpisodeOutcome play_episode(tasks::Env& env, const Sac& agent, std::uint64_t res
   e.achieved_goals.row(0) = obs.achieved_goal.transpose();
   int t = 0;
   while (t < T) {
-    const Eigen::MatrixXf a = agent.act(obs.observation.transpose(), obs.desired_goal.transpose(), deterministic, noise, scratch);
+    const Eigen::MatrixXf& a = agent.act(obs.observation.transpose(), obs.desired_goal.transpose(), deterministic, noise, scratch);
     tasks::Vector action = a.col(0).cast<double>();
     if (random_action_prob > 0 && std::uniform_real_distribution<double>(0, 1)(noise) < random_action_prob)
       for (Eigen::Index i = 0; i < action.size(); ++i) action[i] = std::uniform_real_distribution<double>(-1, 1)(noise);
@@ -574,7 +574,7 @@ class TrainedPolicy final : public tasks::Policy {
  public:
   explicit TrainedPolicy(const Sac& agent, std::unique_ptr<Sac> owned = nullptr) : agent_(agent), owned_(std::move(owned)) {}
   tasks::Vector act(const tasks::Observation& o) override {
-    const Eigen::MatrixXf a = agent_.act(o.observation.transpose(), o.desired_goal.transpose(), true, rng_, scratch_);
+    const Eigen::MatrixXf& a = agent_.act(o.observation.transpose(), o.desired_goal.transpose(), true, rng_, scratch_);
     return a.col(0).cast<double>();
   }
 

@@ -389,7 +389,9 @@ TEST(Sac, ActionsAreInRangeAndTheMeanIsDeterministic) {
   std::mt19937_64 rng(1);
   const Eigen::MatrixXf sampled = agent.act(obs, goals, false, rng, s);
   EXPECT_LE(sampled.cwiseAbs().maxCoeff(), 1.0f);
-  EXPECT_EQ(agent.act(obs, goals, true, rng, s), agent.act(obs, goals, true, rng, s));
+  const Eigen::MatrixXf first = agent.act(obs, goals, true, rng, s);
+  Sac::ActingScratch other;
+  EXPECT_EQ(first, agent.act(obs, goals, true, rng, other));
 }
 
 TEST(Sac, LaggedValueFollowsTheTargetOnlyWhenSynced) {

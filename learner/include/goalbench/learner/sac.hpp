@@ -61,15 +61,24 @@ class Sac {
   const SacDimensions& dimensions() const { return dims_; }
   const SacOptions& options() const { return options_; }
 
-  // Per-thread scratch for acting, so that several collectors can share one read-only agent.
+  // A squashed-Gaussian draw from the actor's output and the terms of its log-probability.
+  struct PolicySample {
+    Matrix noise, log_std, std, action;
+    Eigen::RowVectorXf log_prob;
+  };
+  // Per-thread scratch for acting, so that several collectors can share one read-only agent; reused
+  // from step to step without allocating.
   struct ActingScratch {
     Mlp<float>::Cache cache;
     Matrix input;
+    PolicySample sample;
   };
-  // An action in [-1, 1]^A for each column pair (observation, goal); the mean action when
-  // `deterministic`, else a sample drawn with `rng`. Thread-safe for distinct scratches.
-  Matrix act(const RowMatrix& observations, const RowMatrix& goals, bool deterministic, std::mt19937_64& rng,
-             ActingScratch& scratch) const;
+  // An action in [-1, 1]^A for each row pair (observation, goal), as columns; the mean action when
+  // `deterministic`, else a sample drawn with `rng`. The result lives in `scratch` until its next
+  // use. Thread-safe for distinct scratches.
+  const Matrix& act(const Eigen::Ref<const RowMatrix>& observations, const Eigen::Ref<const RowMatrix>& goals,
+                    bool deterministic, std::mt19937_64& rng, ActingScratch& scratch) const;
+
 
   // One gradient step of the critics, the actor and the entropy coefficient on a batch.
   UpdateStats update(const TransitionBatch& batch);
@@ -104,10 +113,6 @@ class Sac {
   void actor_input(const Eigen::Ref<const Matrix>& observations, const RowMatrix& goals, Matrix& out) const;
   // Squashed Gaussian from the actor's output rows (mean, pre-log-std); writes the action, and the
   // log-probability with its intermediate terms when `noise` is given.
-  struct PolicySample {
-    Matrix noise, log_std, std, action;
-    Eigen::RowVectorXf log_prob;
-  };
   void sample_policy(const Matrix& actor_output, std::mt19937_64* rng, PolicySample& out) const;
   // Runs the two critics' halves of a step, in parallel when parallel_critics.
   void both(const std::function<void()>& first, const std::function<void()>& second);
