@@ -76,22 +76,32 @@ void Sac::actor_input(const Eigen::Ref<const Matrix>& observations, const RowMat
   goal_normalizer_.normalize(goals.transpose(), out.bottomRows(dims_.goal));
 }
 
+void Sac::draw_noise(Matrix& noise, Eigen::Index rows, Eigen::Index cols, std::mt19937_64& rng) {
+  noise.resize(rows, cols);
+  std::normal_distribution<float> normal(0.0f, 1.0f);
+  for (Eigen::Index i = 0; i < noise.size(); ++i) noise.data()[i] = normal(rng);
+}
+
 void Sac::sample_policy(const Matrix& actor_output, std::mt19937_64* rng, PolicySample& out) const {
   const int A = dims_.action;
   const Eigen::Index n = actor_output.cols();
   const auto mean = actor_output.topRows(A);
-  const auto pre_log_std = actor_output.bottomRows(A);
   if (!rng) {
     out.action = mean.array().tanh();
     return;
   }
-  // log_std squashed into [min, max] smoothly (CleanRL's and SpinningUp's form).
+  draw_noise(out.noise, A, n, *rng);
+  squash(actor_output, out);
+}
+
+// log_std squashed into [min, max] smoothly (CleanRL's and SpinningUp's form); a = tanh(mean + std * noise).
+void Sac::squash(const Matrix& actor_output, PolicySample& out) const {
+  const int A = dims_.action;
+  const Eigen::Index n = actor_output.cols();
+  const auto mean = actor_output.topRows(A);
   const float lo = static_cast<float>(options_.log_std_min), hi = static_cast<float>(options_.log_std_max);
-  out.log_std = (lo + 0.5f * (hi - lo) * (pre_log_std.array().tanh() + 1.0f)).matrix();
+  out.log_std = (lo + 0.5f * (hi - lo) * (actor_output.bottomRows(A).array().tanh() + 1.0f)).matrix();
   out.std = out.log_std.array().exp();
-  out.noise.resize(A, n);
-  std::normal_distribution<float> normal(0.0f, 1.0f);
-  for (Eigen::Index i = 0; i < out.noise.size(); ++i) out.noise.data()[i] = normal(*rng);
   const Matrix u = mean + out.std.cwiseProduct(out.noise);
   out.action = u.array().tanh();
   // log N(u; mean, std) - sum log(1 - tanh(u)^2): the change of variables through tanh.
@@ -173,6 +183,58 @@ void Sac::both(const std::function<void()>& first, const std::function<void()>& 
   pair_->run(first, second);
 }
 
+double Sac::actor_loss(const Matrix& actor_in, PolicySample& p, bool gradient) {
+  const int A = dims_.action;
+  const Eigen::Index B = actor_in.cols();
+  const float inv_b = 1.0f / static_cast<float>(B);
+  const float alpha = static_cast<float>(entropy_coef());
+  UpdateScratch& s = scratch_;
+  const Matrix& actor_out = actor_.forward(actor_in, s.actor_cache);
+  squash(actor_out, p);
+  s.critic_in_policy.resize(actor_in.rows() + A, B);
+  s.critic_in_policy << actor_in, p.action;
+  both([&] { q1_.forward(s.critic_in_policy, s.q1_policy_cache); },
+       [&] { q2_.forward(s.critic_in_policy, s.q2_policy_cache); });
+  const auto q1_pi = s.q1_policy_cache.activations.back().row(0);
+  const auto q2_pi = s.q2_policy_cache.activations.back().row(0);
+  // dL/dQ = -1/B on whichever critic is the smaller for that sample.
+  Eigen::RowVectorXf grad_q1(B), grad_q2(B);
+  double loss = 0;
+  for (Eigen::Index b = 0; b < B; ++b) {
+    const bool first = q1_pi[b] <= q2_pi[b];
+    grad_q1[b] = first ? -inv_b : 0.0f;
+    grad_q2[b] = first ? 0.0f : -inv_b;
+    loss += alpha * p.log_prob[b] - std::min(q1_pi[b], q2_pi[b]);
+  }
+  if (!gradient) return loss * inv_b;
+  both([&] { q1_.backward(grad_q1, s.q1_policy_cache, false, &s.input_gradient_1); },
+       [&] { q2_.backward(grad_q2, s.q2_policy_cache, false, &s.input_gradient_2); });
+  const Eigen::Index action_row = actor_in.rows();
+  const Matrix grad_action = s.input_gradient_1.middleRows(action_row, A) + s.input_gradient_2.middleRows(action_row, A);
+  // Through tanh: da/du = 1 - a^2; d(log pi)/du = 2 a (from -log(1 - tanh(u)^2)); u = mean + std * noise.
+  const Matrix grad_u = (grad_action.array() * (1.0f - p.action.array().square()) + (alpha * inv_b * 2.0f) * p.action.array()).matrix();
+  const float half_range = 0.5f * static_cast<float>(options_.log_std_max - options_.log_std_min);
+  // d(log pi)/d(log_std) = -1 with the noise held fixed; log_std = lo + half_range (tanh(pre) + 1).
+  const Matrix grad_log_std = (grad_u.array() * p.std.array() * p.noise.array() - alpha * inv_b).matrix();
+  const auto pre_log_std = actor_out.bottomRows(A).array().tanh();
+  Matrix grad_out(2 * A, B);
+  grad_out.topRows(A) = grad_u;
+  grad_out.bottomRows(A) = (grad_log_std.array() * half_range * (1.0f - pre_log_std.square())).matrix();
+  actor_.zero_gradients();
+  actor_.backward(grad_out, s.actor_cache, true, nullptr);
+  return loss * inv_b;
+}
+
+double Sac::actor_objective(const TransitionBatch& batch, const Matrix& noise, bool gradient) {
+  if (noise.rows() != dims_.action || noise.cols() != batch.observations.cols())
+    throw std::invalid_argument("actor_objective(): the noise must be action_dim x batch size");
+  Matrix in;
+  actor_input(batch.observations, batch.goals, in);
+  PolicySample p;
+  p.noise = noise;
+  return actor_loss(in, p, gradient);
+}
+
 UpdateStats Sac::update(const TransitionBatch& batch) {
   const int A = dims_.action;
   const Eigen::Index B = batch.observations.cols();
@@ -216,40 +278,9 @@ UpdateStats Sac::update(const TransitionBatch& batch) {
   stats.critic_loss = 0.5 * (squared_error[0] + squared_error[1]) * inv_b;
 
   // Actor step: minimise mean(alpha log pi(a|s) - min_i Q_i(s, a)), a = tanh(mean + std * noise).
-  const Matrix& actor_out = actor_.forward(s.actor_in, s.actor_cache);
   PolicySample& p = s.sample;
-  sample_policy(actor_out, &rng_, p);
-  s.critic_in_policy.resize(s.actor_in.rows() + A, B);
-  s.critic_in_policy << s.actor_in, p.action;
-  both([&] { q1_.forward(s.critic_in_policy, s.q1_policy_cache); },
-       [&] { q2_.forward(s.critic_in_policy, s.q2_policy_cache); });
-  const auto q1_pi = s.q1_policy_cache.activations.back().row(0);
-  const auto q2_pi = s.q2_policy_cache.activations.back().row(0);
-  // dL/dQ = -1/B on whichever critic is the smaller for that sample.
-  Eigen::RowVectorXf grad_q1(B), grad_q2(B);
-  double actor_loss = 0;
-  for (Eigen::Index b = 0; b < B; ++b) {
-    const bool first = q1_pi[b] <= q2_pi[b];
-    grad_q1[b] = first ? -inv_b : 0.0f;
-    grad_q2[b] = first ? 0.0f : -inv_b;
-    actor_loss += alpha * p.log_prob[b] - std::min(q1_pi[b], q2_pi[b]);
-  }
-  stats.actor_loss = actor_loss * inv_b;
-  both([&] { q1_.backward(grad_q1, s.q1_policy_cache, false, &s.input_gradient_1); },
-       [&] { q2_.backward(grad_q2, s.q2_policy_cache, false, &s.input_gradient_2); });
-  const Eigen::Index action_row = s.actor_in.rows();
-  const Matrix grad_action = s.input_gradient_1.middleRows(action_row, A) + s.input_gradient_2.middleRows(action_row, A);
-  // Through tanh: da/du = 1 - a^2; d(log pi)/du = 2 a (from -log(1 - tanh(u)^2)); u = mean + std * noise.
-  const Matrix grad_u = (grad_action.array() * (1.0f - p.action.array().square()) + (alpha * inv_b * 2.0f) * p.action.array()).matrix();
-  const float half_range = 0.5f * static_cast<float>(options_.log_std_max - options_.log_std_min);
-  // d(log pi)/d(log_std) = -1 with the noise held fixed; log_std = lo + half_range (tanh(pre) + 1).
-  const Matrix grad_log_std = (grad_u.array() * p.std.array() * p.noise.array() - alpha * inv_b).matrix();
-  const auto pre_log_std = actor_out.bottomRows(A).array().tanh();
-  Matrix grad_out(2 * A, B);
-  grad_out.topRows(A) = grad_u;
-  grad_out.bottomRows(A) = (grad_log_std.array() * half_range * (1.0f - pre_log_std.square())).matrix();
-  actor_.zero_gradients();
-  actor_.backward(grad_out, s.actor_cache, true, nullptr);
+  draw_noise(p.noise, A, B, rng_);
+  stats.actor_loss = actor_loss(s.actor_in, p, true);
   actor_optimizer_.step(actor_);
 
   // Entropy step: minimise -log(alpha) * mean(log pi + target entropy).

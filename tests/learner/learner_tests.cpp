@@ -382,6 +382,48 @@ TEST(Sac, CheckpointRoundTripGivesTheSameActionsAndUpdates) {
   EXPECT_EQ(a.act(obs, goals, true, ra, sa), b.act(obs, goals, true, rb, sb));
 }
 
+TEST(Sac, ActorGradientMatchesNumericalDifferences) {
+  // The reparameterised gradient through tanh, the log-std squashing, the entropy term and the
+  // smaller of the twin critics, against central differences of the same objective (fixed noise).
+  const SacDimensions dims{5, 2, 3};
+  SacOptions options;
+  options.hidden = {16, 16};
+  options.initial_entropy_coef = 0.3;
+  Sac agent(dims, options, 11);
+  TransitionBatch batch;
+  const int B = 6;
+  batch.observations = Eigen::MatrixXf::Random(5, B);
+  batch.next_observations = Eigen::MatrixXf::Random(5, B);
+  batch.actions = Eigen::MatrixXf::Random(3, B);
+  batch.goals = RowMatrix::Random(B, 2);
+  batch.rewards = -Eigen::VectorXd::Ones(B);
+  batch.terminals = Eigen::VectorXd::Zero(B);
+  for (int i = 0; i < 10; ++i) agent.update(batch);  // critics with some shape
+  std::mt19937_64 rng(4);
+  std::normal_distribution<float> normal;
+  const Eigen::MatrixXf noise = Eigen::MatrixXf::NullaryExpr(3, B, [&] { return normal(rng); });
+  agent.actor_objective(batch, noise, true);
+  Mlp<float>& actor = agent.actor();
+  const std::vector<Eigen::MatrixXf> analytic = actor.weight_gradients();
+  const float h = 2e-3f;
+  int checked = 0;
+  for (int l = 0; l < actor.layers(); ++l)
+    for (Eigen::Index i = 0; i < actor.weights()[l].size(); i += 7) {
+      float& w = actor.weights()[l].data()[i];
+      const float saved = w;
+      w = saved + h;
+      const double up = agent.actor_objective(batch, noise, false);
+      w = saved - h;
+      const double down = agent.actor_objective(batch, noise, false);
+      w = saved;
+      const double numeric = (up - down) / (2 * h);
+      const double a = analytic[l].data()[i];
+      EXPECT_NEAR(a, numeric, 2e-3 + 0.05 * std::abs(numeric)) << "layer " << l << " weight " << i;
+      ++checked;
+    }
+  EXPECT_GT(checked, 50);
+}
+
 TEST(Sac, ActionsAreInRangeAndTheMeanIsDeterministic) {
   Sac agent({5, 2, 3}, {}, 4);
   const RowMatrix obs = RowMatrix::Random(50, 5) * 100, goals = RowMatrix::Random(50, 2);

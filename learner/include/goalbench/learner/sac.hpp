@@ -84,6 +84,11 @@ class Sac {
   UpdateStats update(const TransitionBatch& batch);
   // The Polyak step of the target critics.
   void update_targets();
+  // The actor's objective mean(alpha log pi(a|s) - min_i Q_i(s, a)) on a batch, for given standard
+  // normal noise (action_dim x B); with `gradient`, its gradient in the actor's parameters is left
+  // in the actor's gradient buffers (what update() steps on).
+  double actor_objective(const TransitionBatch& batch, const Matrix& noise, bool gradient);
+  Mlp<float>& actor() { return actor_; }
 
   // V(s, g) = min_i Q_i(s, mu(s, g), g), mu the mean action, from the chosen critics (no entropy term).
   Eigen::VectorXf value(const RowMatrix& observations, const RowMatrix& goals, ValueSource source) const;
@@ -114,6 +119,11 @@ class Sac {
   // Squashed Gaussian from the actor's output rows (mean, pre-log-std); writes the action, and the
   // log-probability with its intermediate terms when `noise` is given.
   void sample_policy(const Matrix& actor_output, std::mt19937_64* rng, PolicySample& out) const;
+  static void draw_noise(Matrix& noise, Eigen::Index rows, Eigen::Index cols, std::mt19937_64& rng);
+  // The action and log-probability for the noise already in `out`.
+  void squash(const Matrix& actor_output, PolicySample& out) const;
+  // The actor step's loss at the noise in `p` (its gradient into the actor when `gradient`).
+  double actor_loss(const Matrix& actor_in, PolicySample& p, bool gradient);
   // Runs the two critics' halves of a step, in parallel when parallel_critics.
   void both(const std::function<void()>& first, const std::function<void()>& second);
   Eigen::VectorXf min_q(ValueSource source, const Matrix& critic_in) const;
