@@ -12,14 +12,7 @@ void BM_SacUpdate(benchmark::State& state) {
   options.parallel_critics = state.range(0) == 2;
   goalbench::learner::Sac agent(dims, options, 1);
   const int B = 256;
-  goalbench::learner::TransitionBatch batch;
-  batch.observations = Eigen::MatrixXf::Random(dims.observation, B);
-  batch.next_observations = Eigen::MatrixXf::Random(dims.observation, B);
-  batch.actions = Eigen::MatrixXf::Random(dims.action, B);
-  batch.goals = goalbench::learner::RowMatrix::Random(B, dims.goal);
-  batch.next_achieved_goals = batch.goals;
-  batch.rewards = -Eigen::VectorXd::Ones(B);
-  batch.terminals = Eigen::VectorXd::Zero(B);
+  const goalbench::learner::TransitionBatch batch = goalbench::learner::random_transition_batch(dims, B, 2);
   for (auto _ : state) benchmark::DoNotOptimize(agent.update(batch));
   state.SetItemsProcessed(state.iterations());
   state.counters["GFLOP/s"] = benchmark::Counter(2.0 * static_cast<double>(agent.update_macs_per_sample()) * B * 1e-9,

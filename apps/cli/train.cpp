@@ -155,16 +155,7 @@ int run_bench_learner(const BenchLearnerOptions& o, std::ostream& out, std::ostr
   // The default networks for a Fetch-sized problem: 25-D observation, 3-D goal, 4-D action.
   const learner::SacDimensions dims{25, 3, 4};
   const int B = 256;
-  std::mt19937_64 rng(2);
-  std::normal_distribution<float> normal;
-  learner::TransitionBatch batch;
-  batch.observations = Eigen::MatrixXf::NullaryExpr(dims.observation, B, [&] { return normal(rng); });
-  batch.next_observations = Eigen::MatrixXf::NullaryExpr(dims.observation, B, [&] { return normal(rng); });
-  batch.actions = Eigen::MatrixXf::NullaryExpr(dims.action, B, [&] { return std::tanh(normal(rng)); });
-  batch.goals = learner::RowMatrix::NullaryExpr(B, dims.goal, [&] { return static_cast<double>(normal(rng)); });
-  batch.next_achieved_goals = batch.goals;
-  batch.rewards = Eigen::VectorXd::NullaryExpr(B, [&] { return normal(rng) > 0 ? 0.0 : -1.0; });
-  batch.terminals = Eigen::VectorXd::Zero(B);
+  const learner::TransitionBatch batch = learner::random_transition_batch(dims, B, 2);
 
   // One thread, and the twin critics on two threads, measured in alternating rounds (the machine
   // is shared); the best round of each counts.

@@ -42,6 +42,21 @@ inline float log_one_minus_tanh2(float u) {
 
 }  // namespace
 
+TransitionBatch random_transition_batch(const SacDimensions& dims, int batch_size, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  auto uniform = [&] { return u(rng); };
+  TransitionBatch b;
+  b.observations = Eigen::MatrixXf::NullaryExpr(dims.observation, batch_size, uniform);
+  b.next_observations = Eigen::MatrixXf::NullaryExpr(dims.observation, batch_size, uniform);
+  b.actions = Eigen::MatrixXf::NullaryExpr(dims.action, batch_size, uniform);
+  b.goals = RowMatrix::NullaryExpr(batch_size, dims.goal, [&] { return static_cast<double>(uniform()); });
+  b.next_achieved_goals = b.goals;
+  b.rewards = -Eigen::VectorXd::Ones(batch_size);
+  b.terminals = Eigen::VectorXd::Zero(batch_size);
+  return b;
+}
+
 Sac::~Sac() = default;
 
 Sac::Sac(SacDimensions dims, SacOptions options, std::uint64_t seed)

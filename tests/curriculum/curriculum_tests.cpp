@@ -104,17 +104,10 @@ learner::SacOptions small_networks() {
 
 // A SAC agent whose target critics have moved away from the lagged ones.
 void train_a_little(learner::Sac& agent, int updates) {
-  learner::TransitionBatch batch;
-  const auto& d = agent.dimensions();
-  const int B = 32;
   std::mt19937_64 rng(3);
   for (int i = 0; i < updates; ++i) {
-    batch.observations = Eigen::MatrixXf::Random(d.observation, B);
-    batch.next_observations = Eigen::MatrixXf::Random(d.observation, B);
-    batch.actions = Eigen::MatrixXf::Random(d.action, B);
-    batch.goals = RowMatrix::Random(B, d.goal);
-    batch.rewards = Eigen::VectorXd::NullaryExpr(B, [&] { return rng() % 2 ? 0.0 : -1.0; });
-    batch.terminals = Eigen::VectorXd::Zero(B);
+    learner::TransitionBatch batch = learner::random_transition_batch(agent.dimensions(), 32, i);
+    batch.rewards = Eigen::VectorXd::NullaryExpr(32, [&] { return rng() % 2 ? 0.0 : -1.0; });
     agent.update(batch);
     agent.update_targets();
   }

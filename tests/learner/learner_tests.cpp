@@ -351,15 +351,7 @@ TEST(Sac, CheckpointRoundTripGivesTheSameActionsAndUpdates) {
   SacOptions options;
   options.hidden = {32, 32};
   Sac a(dims, options, 1);
-  std::mt19937_64 rng(5);
-  TransitionBatch batch;
-  const int B = 16;
-  batch.observations = Eigen::MatrixXf::Random(6, B);
-  batch.next_observations = Eigen::MatrixXf::Random(6, B);
-  batch.actions = Eigen::MatrixXf::Random(2, B);
-  batch.goals = RowMatrix::Random(B, 3);
-  batch.rewards = -Eigen::VectorXd::Ones(B);
-  batch.terminals = Eigen::VectorXd::Zero(B);
+  const TransitionBatch batch = random_transition_batch(dims, 16, 5);
   a.goal_normalizer().update(batch.goals);
   for (int i = 0; i < 5; ++i) a.update(batch);
   a.update_targets();
@@ -390,14 +382,8 @@ TEST(Sac, ActorGradientMatchesNumericalDifferences) {
   options.hidden = {16, 16};
   options.initial_entropy_coef = 0.3;
   Sac agent(dims, options, 11);
-  TransitionBatch batch;
   const int B = 6;
-  batch.observations = Eigen::MatrixXf::Random(5, B);
-  batch.next_observations = Eigen::MatrixXf::Random(5, B);
-  batch.actions = Eigen::MatrixXf::Random(3, B);
-  batch.goals = RowMatrix::Random(B, 2);
-  batch.rewards = -Eigen::VectorXd::Ones(B);
-  batch.terminals = Eigen::VectorXd::Zero(B);
+  const TransitionBatch batch = random_transition_batch(dims, B, 6);
   for (int i = 0; i < 10; ++i) agent.update(batch);  // critics with some shape
   std::mt19937_64 rng(4);
   std::normal_distribution<float> normal;
@@ -444,14 +430,7 @@ TEST(Sac, LaggedValueFollowsTheTargetOnlyWhenSynced) {
   // V reads the critics at the current actor's mean action; a frozen actor isolates the critics.
   options.actor_learning_rate = 1e-30;
   Sac agent(dims, options, 3);
-  TransitionBatch batch;
-  const int B = 8;
-  batch.observations = Eigen::MatrixXf::Random(4, B);
-  batch.next_observations = Eigen::MatrixXf::Random(4, B);
-  batch.actions = Eigen::MatrixXf::Random(2, B);
-  batch.goals = RowMatrix::Random(B, 2);
-  batch.rewards = -Eigen::VectorXd::Ones(B);
-  batch.terminals = Eigen::VectorXd::Zero(B);
+  const TransitionBatch batch = random_transition_batch(dims, 8, 7);
   const RowMatrix obs = RowMatrix::Random(5, 4), goals = RowMatrix::Random(5, 2);
   const Eigen::VectorXf lagged0 = agent.value(obs, goals, ValueSource::Lagged);
   for (int i = 0; i < 20; ++i) agent.update(batch);
@@ -472,16 +451,8 @@ TEST(Sac, CriticsLearnAConstantReturn) {
   options.tune_entropy = false;
   options.initial_entropy_coef = 1e-8;  // no entropy bonus: the plain Bellman fixed point
   Sac agent(dims, options, 8);
-  TransitionBatch batch;
-  const int B = 64;
-  batch.rewards = -Eigen::VectorXd::Ones(B);
-  batch.terminals = Eigen::VectorXd::Zero(B);
   for (int i = 0; i < 600; ++i) {
-    batch.observations = Eigen::MatrixXf::Random(3, B);
-    batch.next_observations = Eigen::MatrixXf::Random(3, B);
-    batch.actions = Eigen::MatrixXf::Random(1, B);
-    batch.goals = RowMatrix::Random(B, 2);
-    agent.update(batch);
+    agent.update(random_transition_batch(dims, 64, i));
     agent.update_targets();
   }
   const Eigen::VectorXf v = agent.value(RowMatrix::Random(20, 3), RowMatrix::Random(20, 2), ValueSource::Online);

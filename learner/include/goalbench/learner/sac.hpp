@@ -46,6 +46,10 @@ struct UpdateStats {
   double entropy_coef = 0;
 };
 
+// B transitions with observations, actions and goals uniform in [-1, 1], reward -1 and no
+// termination, drawn from `seed`: the input of benchmarks, and of tests that need a batch of a shape.
+TransitionBatch random_transition_batch(const SacDimensions& dims, int batch_size, std::uint64_t seed);
+
 // Which critics a value is read from (the curriculum's narrow interface).
 enum class ValueSource { Online, Target, Lagged };
 
