@@ -192,6 +192,9 @@ int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
                       "Probability that a training step takes a uniform random action instead of the policy's (the HER "
                       "baselines' random_eps; default 0)")
         ->check(CLI::Range(0.0, 1.0));
+    train->add_flag("--drop-goal-switches", t.drop_goal_switches,
+                    "Never train on the step at which a new goal took effect (an ablation: with the goal stored per "
+                    "step those transitions are correct)");
     curriculum::CurriculumOptions& c = train_options.curriculum;
     train->add_option("--method", c.method,
                       "Goal curriculum: random (one uniform goal per episode; default), random-r (a new uniform goal every "

@@ -20,6 +20,7 @@ ReplayBuffer::ReplayBuffer(Dimensions dims, std::int64_t capacity_transitions) :
   observations_.resize(states * dims.observation);
   achieved_goals_.resize(states * dims.goal);
   goals_.resize(steps * dims.goal);
+  goal_switched_.resize(steps);
   actions_.resize(steps * dims.action);
 }
 
@@ -40,6 +41,7 @@ void ReplayBuffer::store(const Episode& e) {
     for (int i = 0; i < dims_.goal; ++i) achieved_goals_[(state0 + t) * dims_.goal + i] = e.achieved_goals(t, i);
   }
   for (int t = 0; t < L; ++t) {
+    goal_switched_[step0 + t] = t > 0 && e.goals.row(t) != e.goals.row(t - 1);
     for (int i = 0; i < dims_.goal; ++i) goals_[(step0 + t) * dims_.goal + i] = e.goals(t, i);
     for (int i = 0; i < dims_.action; ++i) actions_[(step0 + t) * dims_.action + i] = static_cast<float>(e.actions(t, i));
   }
@@ -65,13 +67,14 @@ void ReplayBuffer::sample(int batch_size, double future_p, std::mt19937_64& rng,
   std::uniform_int_distribution<int> pick_slot(0, pool - 1), pick_step(0, T - 1);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int b = 0; b < batch_size; ++b) {
-    // Uniform over stored steps: a uniform (episode, step) pair, redrawn past the episode's end.
+    // Uniform over stored steps: a uniform (episode, step) pair, redrawn past the episode's end (and
+    // at goal switches when they are dropped; t = 0 never is one, so a draw always exists).
     int s, t;
     do {
       // The pool counts back from the newest episode.
       s = (next_slot_ - 1 - pick_slot(rng) + slots_) % slots_;
       t = pick_step(rng);
-    } while (t >= lengths_[s]);
+    } while (t >= lengths_[s] || (drop_goal_switches_ && goal_switched_[static_cast<std::size_t>(s) * T + t]));
     const std::size_t state = static_cast<std::size_t>(s) * (T + 1) + t, step = static_cast<std::size_t>(s) * T + t;
     for (int i = 0; i < dims_.observation; ++i) {
       out.observations(i, b) = observations_[state * dims_.observation + i];
@@ -111,6 +114,7 @@ void ReplayBuffer::save(ByteWriter& out) const {
   out.put_bytes(achieved_goals_.data(), used * (T + 1) * dims_.goal * sizeof(double));
   out.put_bytes(goals_.data(), used * T * dims_.goal * sizeof(double));
   out.put_bytes(actions_.data(), used * T * dims_.action * sizeof(float));
+  out.put_bytes(goal_switched_.data(), used * T);
 }
 
 void ReplayBuffer::load(ByteReader& in) {
@@ -137,6 +141,7 @@ void ReplayBuffer::load(ByteReader& in) {
   in.get_bytes(achieved_goals_.data(), used * (T + 1) * dims_.goal * sizeof(double));
   in.get_bytes(goals_.data(), used * T * dims_.goal * sizeof(double));
   in.get_bytes(actions_.data(), used * T * dims_.action * sizeof(float));
+  in.get_bytes(goal_switched_.data(), used * T);
   next_slot_ = next;
   stored_slots_ = stored;
   transitions_ = transitions;

@@ -23,7 +23,7 @@ namespace {
 
 constexpr char kCheckpointMagic[9] = "GBCKPT01";
 constexpr char kPolicyMagic[9] = "GBPOLICY";
-constexpr std::uint32_t kCheckpointVersion = 1;
+constexpr std::uint32_t kCheckpointVersion = 2;  // 2: the buffer records goal switches
 
 std::uint64_t splitmix64(std::uint64_t x) {
   x += 0x9e3779b97f4a7c15ull;
@@ -233,6 +233,7 @@ nlohmann::json to_json(const TrainOptions& o) {
           {"terminate_on_success", o.terminate_on_success ? nlohmann::json(*o.terminate_on_success) : nlohmann::json()},
           {"checkpoint_buffer", o.checkpoint_buffer},
           {"random_action_prob", o.random_action_prob},
+          {"drop_goal_switches", o.drop_goal_switches},
           {"curriculum", o.curriculum},
           {"sac", sac}};
 }
@@ -258,6 +259,7 @@ TrainOptions train_options_from_json(const nlohmann::json& j) {
   o.checkpoint_buffer = field<bool>(j, "checkpoint_buffer", where);
   if (j.contains("curriculum")) o.curriculum = j["curriculum"];
   o.random_action_prob = field<double>(j, "random_action_prob", where);
+  o.drop_goal_switches = field<bool>(j, "drop_goal_switches", where);
   const auto sac = field<nlohmann::json>(j, "sac", where);
   const std::string sw = where + " sac";
   o.sac.hidden = field<std::vector<int>>(sac, "hidden", sw);
@@ -329,6 +331,7 @@ Trainer::Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFa
   buffer_ = std::make_unique<ReplayBuffer>(
       ReplayBuffer::Dimensions{spec_.observation_dim, spec_.goal_dim, spec_.action_dim, spec_.max_episode_steps},
       std::max<std::int64_t>(o.buffer_capacity, spec_.max_episode_steps));
+  buffer_->set_drop_goal_switches(o.drop_goal_switches);
   sample_rng_.seed(derive_seed(o.seed, kSampleStream, 0));
   next_eval_at_ = o.eval_every;
   if (selectors) selector_ = selectors(options_, *agent_, spec_);

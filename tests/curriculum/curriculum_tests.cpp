@@ -253,6 +253,19 @@ TEST(ContinuousGoalSampling, StoredStepsKeepTheGoalInForceAndHerStaysInTheEpisod
   }
 }
 
+TEST(ContinuousGoalSampling, TheAblationDropsExactlyTheStepsWhereANewGoalTookEffect) {
+  learner::TrainOptions options = small_run("random-r", 100);
+  options.drop_goal_switches = true;
+  learner::Trainer trainer(options, fresh_dir("drop"), selector_factory());
+  trainer.run();
+  std::mt19937_64 rng(2);
+  learner::TransitionBatch batch;
+  trainer.buffer().sample(5000, 0.8, rng, trainer.reward_env(), false, batch);
+  std::set<int> steps(batch.steps.begin(), batch.steps.end());
+  for (int t : {10, 20, 30, 40}) EXPECT_EQ(steps.count(t), 0u) << "t = " << t;
+  EXPECT_EQ(steps.size(), 46u) << "every other step is still drawn";
+}
+
 TEST(ContinuousGoalSampling, MetricsReportTheCurriculum) {
   const std::string dir = fresh_dir("metrics");
   learner::Trainer trainer(small_run("vdiff-r", 200), dir, selector_factory());

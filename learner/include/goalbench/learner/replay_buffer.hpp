@@ -57,6 +57,10 @@ class ReplayBuffer {
 
   void store(const Episode& episode);
 
+  // The ablation of method.md: never sample the step at which a new goal took effect (t > 0 with
+  // g_t != g_{t-1}). Off by default: with the goal stored per step those transitions are correct.
+  void set_drop_goal_switches(bool drop) { drop_goal_switches_ = drop; }
+
   // B transitions drawn uniformly from all stored steps (or from the `recent_episodes` newest
   // episodes when that is positive). With probability future_p a transition's goal is replaced by
   // the achieved goal of a uniformly chosen later step of its episode (t' in t+1 .. L), HER's
@@ -81,6 +85,8 @@ class ReplayBuffer {
   int stored_slots_ = 0;
   std::int64_t transitions_ = 0;
   std::vector<int> lengths_;
+  bool drop_goal_switches_ = false;
+  std::vector<std::uint8_t> goal_switched_;  // per step: g_t != g_{t-1}
   // Slot s, step t: row (s * (T + 1) + t) of the per-state arrays, (s * T + t) of the per-step ones.
   std::vector<float> observations_;
   std::vector<double> achieved_goals_;

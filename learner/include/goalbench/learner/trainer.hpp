@@ -41,6 +41,7 @@ struct TrainOptions {
   std::optional<bool> terminate_on_success;  // unset: the task's default
   bool checkpoint_buffer = true;    // the replay buffer goes into checkpoint.bin (exact resume)
   double random_action_prob = 0.0;  // training steps that take a uniform random action (baselines' random_eps)
+  bool drop_goal_switches = false;  // never train on the step at which a new goal took effect (ablation)
   SacOptions sac;
   bool gamma_set = false;  // false: gamma = 1 - 1 / max_episode_steps
   // The goal selector's options as its module writes them (null: the task's own goal, one per
