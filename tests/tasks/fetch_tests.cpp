@@ -3,6 +3,7 @@
 #include "../../tasks/fetch/fetch.hpp"
 #include "goalbench/reference/fetch_reference.hpp"
 #include "goalbench/tasks/registry.hpp"
+#include "expert_rate.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,26 +12,10 @@
 namespace goalbench::tasks {
 namespace {
 
+using testing::expert_success_rate;
+
 const std::filesystem::path kReference = GOALBENCH_TEST_REFERENCE_DIR;
 
-double expert_success_rate(const std::string& id, int episodes, const std::string& backend = "bullet") {
-  EnvOptions options;
-  options.backend = backend;
-  auto env = make_env(id, options);
-  auto expert = make_scripted_policy(id);
-  int successes = 0;
-  for (int e = 0; e < episodes; ++e) {
-    Observation o = env->reset(1000 + e);
-    expert->reset(e);
-    StepResult r;
-    for (int t = 0; t < env->spec().max_episode_steps; ++t) {
-      r = env->step(expert->act(o));
-      o = r.observation;
-    }
-    successes += r.is_success;  // success at the end of the episode, as the reference evaluates
-  }
-  return static_cast<double>(successes) / episodes;
-}
 
 // The scripted experts solve the tasks at the rates issue 2 asks on Bullet, where they were tuned
 // (the Slide strike is calibrated on it). On the other backends (issue 8) Push and Slide fall short

@@ -2,6 +2,7 @@
 // and the scripted expert against the reachable fraction.
 #include "../../tasks/maze/maze.hpp"
 #include "goalbench/tasks/registry.hpp"
+#include "expert_rate.hpp"
 
 #include <gtest/gtest.h>
 
@@ -207,14 +208,8 @@ TEST_P(Mazes, ExpertSucceedsOnEveryReachableGoal) {
   int successes = 0, reachable_goals = 0, missed_reachable = 0;
   const int episodes = 1000;
   for (int e = 0; e < episodes; ++e) {
-    Observation o = env->reset(1000 + e);
-    expert->reset(e);
-    StepResult r;
-    for (int t = 0; t < env->spec().max_episode_steps; ++t) {
-      r = env->step(expert->act(o));
-      o = r.observation;
-    }
-    const bool can = reach.count(MazeLayout::cell_of(o.desired_goal)) > 0;
+    const StepResult r = testing::play_episode(*env, *expert, 1000 + e, e);
+    const bool can = reach.count(MazeLayout::cell_of(r.observation.desired_goal)) > 0;
     reachable_goals += can;
     successes += r.is_success;
     missed_reachable += can && !r.is_success;

@@ -3,6 +3,7 @@
 #include "../../tasks/panda/panda.hpp"
 #include "goalbench/robots/urdf.hpp"
 #include "goalbench/tasks/registry.hpp"
+#include "expert_rate.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,6 +16,7 @@ namespace goalbench::tasks::panda {
 namespace {
 
 using physics::Vec3;
+using tasks::testing::expert_success_rate;
 
 const std::filesystem::path kReference = GOALBENCH_TEST_REFERENCE_DIR;
 
@@ -267,27 +269,6 @@ int episodes(int fallback) {
   return fallback;
 }
 
-// The -v3 rule: an episode ends on its first success, and counts as one.
-double expert_success_rate(const std::string& id, int n, const std::string& backend = "bullet") {
-  EnvOptions options;
-  options.backend = backend;
-  auto env = make_env(id, options);
-  auto expert = make_scripted_policy(id);
-  int successes = 0;
-  for (int e = 0; e < n; ++e) {
-    Observation o = env->reset(1000 + e);
-    expert->reset(e);
-    StepResult r;
-    for (int t = 0; t < env->spec().max_episode_steps && !r.terminated; ++t) {
-      r = env->step(expert->act(o));
-      o = r.observation;
-    }
-    successes += r.is_success;
-  }
-  const double rate = static_cast<double>(successes) / n;
-  std::cout << id << " on " << backend << ": " << rate << " over " << n << " episodes\n";
-  return rate;
-}
 
 // Seeds 1000.. as `goalbench rollout --seed 1000`; the runs are deterministic, so each bound is a
 // regression guard just under what the expert reaches on these 30 seeds. The rates are over
