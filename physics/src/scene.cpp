@@ -112,8 +112,8 @@ void Scene::validate() const {
       if (l.joint.limits && (*l.joint.limits)[0] > (*l.joint.limits)[1])
         fail(where, "joint '" + l.joint.name + "' has lower limit > upper limit");
       if (l.joint.limits) validate_softness(l.joint.limit_softness, where + " joint '" + l.joint.name + "' limit");
-      if (l.joint.damping < 0 || l.joint.armature < 0)
-        fail(where, "joint '" + l.joint.name + "' damping and armature must be >= 0");
+      if (!(l.joint.damping >= 0) || !(l.joint.armature >= 0) || !(l.joint.friction_loss >= 0))
+        fail(where, "joint '" + l.joint.name + "' damping, armature and friction loss must be >= 0");
       validate_shapes(l.collision, where, false);
     }
   }
@@ -141,6 +141,18 @@ void Scene::validate() const {
     if (w.link < 0 || w.link >= static_cast<int>(articulations[w.articulation].links.size()))
       fail(where, "no such link");
     validate_softness(w.softness, where);
+  }
+  for (const FixedTendon& t : tendons) {
+    const std::string where = "tendon '" + t.name + "'";
+    if (t.terms.empty()) fail(where, "has no joints");
+    for (const FixedTendon::Term& term : t.terms) {
+      check_joint(t.articulation, term.link, where);
+      if (articulations[t.articulation].links[term.link].joint.type == JointType::Fixed)
+        fail(where, "spans a fixed joint");
+      if (!std::isfinite(term.coef)) fail(where, "coefficients must be finite");
+    }
+    if (!(t.range[0] <= t.range[1])) fail(where, "range lower bound must not exceed the upper");
+    validate_softness(t.softness, where);
   }
 }
 

@@ -99,6 +99,9 @@ struct Joint {
   Softness limit_softness;
   double damping = 0.0;   // viscous, N·m·s/rad or N·s/m
   double armature = 0.0;  // rotor inertia added in joint space
+  // Dry friction: the joint resists motion with up to this torque (N·m) or force (N), MuJoCo's
+  // frictionloss and URDF's <dynamics friction>.
+  double friction_loss = 0.0;
   double initial_position = 0.0;
 };
 
@@ -170,6 +173,21 @@ struct TargetWeld {
   Pose initial_target;
 };
 
+// A fixed tendon: a length L = sum coef_i q_i over joints of one articulation, held inside
+// `range` by soft unilateral limits (MuJoCo's limited <fixed> tendon). Two joints and a narrow
+// range couple them with slack, as the Shadow hand's distal joints follow their middle joints.
+struct FixedTendon {
+  struct Term {
+    int link = 0;  // the child link of a 1-DoF joint
+    double coef = 1.0;
+  };
+  std::string name;
+  int articulation = 0;
+  std::vector<Term> terms;
+  std::array<double, 2> range = {0.0, 0.0};
+  Softness softness;
+};
+
 struct ContactExclusion {
   FrameRef a, b;
 };
@@ -197,6 +215,7 @@ struct Scene {
   std::vector<Body> bodies;
   std::vector<PositionServo> servos;
   std::vector<TargetWeld> welds;
+  std::vector<FixedTendon> tendons;
   std::vector<ContactExclusion> contact_exclusions;
   std::vector<Camera> cameras;  // views for renderers; the first is the task's default view
 
