@@ -508,9 +508,10 @@ void BulletWorld::build_articulation(int index) {
     const Joint& j = desc.links[a.moving[b - 1]].joint;
     if (folds_armature(j, scene_.timestep)) {
       if (j.damping > 0) explicit_damping_.push_back({index, b - 1, j.damping});
-      if (j.limits) driven.push_back({b - 1, 0.0, 0.0, j.limits, j.limit_softness});
-    } else if (j.damping > 0 || j.armature > 0 || j.limits) {
-      driven.push_back({b - 1, j.damping, j.armature, j.limits, j.limit_softness});
+      if (j.limits || j.friction_loss > 0)
+        driven.push_back({b - 1, 0.0, 0.0, j.friction_loss, j.limits, j.limit_softness});
+    } else if (j.damping > 0 || j.armature > 0 || j.friction_loss > 0 || j.limits) {
+      driven.push_back({b - 1, j.damping, j.armature, j.friction_loss, j.limits, j.limit_softness});
     }
     a.body->setJointPos(b - 1, j.initial_position);
   }
@@ -519,6 +520,19 @@ void BulletWorld::build_articulation(int index) {
     world_->addMultiBodyConstraint(drives.get());
     step_start_rows_.push_back(drives.get());
     a.constraints.push_back(std::move(drives));
+  }
+  std::vector<bullet::TendonLimitsConstraint::Tendon> tendons;
+  for (const FixedTendon& t : scene_.tendons) {
+    if (t.articulation != index) continue;
+    bullet::TendonLimitsConstraint::Tendon tendon{{}, t.range, t.softness};
+    for (const FixedTendon::Term& term : t.terms) tendon.terms.emplace_back(a.owner[term.link], term.coef);
+    tendons.push_back(std::move(tendon));
+  }
+  if (!tendons.empty()) {
+    auto limits = std::make_unique<bullet::TendonLimitsConstraint>(a.body.get(), std::move(tendons));
+    world_->addMultiBodyConstraint(limits.get());
+    step_start_rows_.push_back(limits.get());
+    a.constraints.push_back(std::move(limits));
   }
   articulations_.push_back(std::move(a));
   update_kinematics(index);

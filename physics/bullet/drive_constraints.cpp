@@ -163,15 +163,19 @@ void SoftWeldConstraint::createConstraintRows(btMultiBodyConstraintArray& rows, 
   }
 }
 
+// Rows per joint in JointDrivesConstraint, with fixed Jacobians: passive (+1), lower limit (+1),
+// upper limit (-1), dry friction (+1).
+constexpr int kJointRows = 4;
+
 JointDrivesConstraint::JointDrivesConstraint(btMultiBody* body, std::vector<Joint> joints)
-    : StepStartRows(body, joints.front().link, 3 * static_cast<int>(joints.size()), MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR),
+    : StepStartRows(body, joints.front().link, kJointRows * static_cast<int>(joints.size()),
+                    MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR),
       joints_(std::move(joints)) {
-  // Three rows per joint with fixed Jacobians: passive (+1), lower limit (+1), upper limit (-1).
   allocateJacobiansMultiDof();
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     const int dof = 6 + m_bodyA->getLink(joints_[j].link).m_dofOffset;
-    for (int r = 0; r < 3; ++r) {
-      btScalar* jac = jacobianA(3 * static_cast<int>(j) + r);
+    for (int r = 0; r < kJointRows; ++r) {
+      btScalar* jac = jacobianA(kJointRows * static_cast<int>(j) + r);
       for (int k = 0; k < m_jacSizeBoth; ++k) jac[k] = 0;
       jac[dof] = r == 2 ? -1 : 1;
     }
@@ -185,7 +189,7 @@ void JointDrivesConstraint::createConstraintRows(btMultiBodyConstraintArray& row
   const btScalar dt = info.m_timeStep;
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     const Joint& joint = joints_[j];
-    const int base_row = 3 * static_cast<int>(j);
+    const int base_row = kJointRows * static_cast<int>(j);
     const double v0 = start_qdot_[6 + m_bodyA->getLink(joint.link).m_dofOffset];
     if (joint.damping > 0 || joint.armature > 0) {
       btMultiBodySolverConstraint& row = rows.expandNonInitializing();
@@ -202,6 +206,17 @@ void JointDrivesConstraint::createConstraintRows(btMultiBodyConstraintArray& row
       row.m_rhsPenetration = 0;
       row.m_cfm = compliance * scale;
     }
+    if (joint.friction_loss > 0) {
+      // Stops the joint within one step, with an impulse bounded by the friction-loss torque.
+      btMultiBodySolverConstraint& row = rows.expandNonInitializing();
+      init_row(row, this, base_row + 3, data);
+      const btScalar bound = joint.friction_loss * dt;
+      const btScalar free_velocity = fillMultiBodyConstraint(row, data, jacobianA(base_row + 3), nullptr, zero, zero,
+                                                             zero, zero, 0, info, -bound, bound);
+      row.m_rhs = -free_velocity * row.m_jacDiagABInv;
+      row.m_rhsPenetration = 0;
+      row.m_cfm = 0;
+    }
     if (!joint.limits) continue;
     const double q = m_bodyA->getJointPos(joint.link);
     for (int side = 0; side < 2; ++side) {
@@ -217,6 +232,49 @@ void JointDrivesConstraint::createConstraintRows(btMultiBodyConstraintArray& row
       const double s_dot0 = sign * v0;
       set_soft_target(row, free_velocity, s_dot0 + dt * reference_acceleration(joint.limit_softness, s, s_dot0),
                       joint.limit_softness.impedance);
+    }
+  }
+}
+
+TendonLimitsConstraint::TendonLimitsConstraint(btMultiBody* body, std::vector<Tendon> tendons)
+    : StepStartRows(body, tendons.front().terms.front().first, 2 * static_cast<int>(tendons.size()),
+                    MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR),
+      tendons_(std::move(tendons)) {
+  // Two rows per tendon: lower limit (+coef), upper limit (-coef).
+  allocateJacobiansMultiDof();
+  for (std::size_t t = 0; t < tendons_.size(); ++t)
+    for (int side = 0; side < 2; ++side) {
+      btScalar* jac = jacobianA(2 * static_cast<int>(t) + side);
+      for (int k = 0; k < m_jacSizeBoth; ++k) jac[k] = 0;
+      for (const auto& [link, coef] : tendons_[t].terms)
+        jac[6 + m_bodyA->getLink(link).m_dofOffset] += side == 0 ? coef : -coef;
+    }
+  m_numDofsFinalized = m_jacSizeBoth;
+}
+
+void TendonLimitsConstraint::createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
+                                                  const btContactSolverInfo& info) {
+  const btVector3 zero(0, 0, 0);
+  const btScalar dt = info.m_timeStep;
+  for (std::size_t t = 0; t < tendons_.size(); ++t) {
+    const Tendon& tendon = tendons_[t];
+    double length = 0, length_rate0 = 0;
+    for (const auto& [link, coef] : tendon.terms) {
+      length += coef * m_bodyA->getJointPos(link);
+      length_rate0 += coef * start_qdot_[6 + m_bodyA->getLink(link).m_dofOffset];
+    }
+    for (int side = 0; side < 2; ++side) {
+      const double sign = side == 0 ? 1.0 : -1.0;
+      const double s = sign * (length - tendon.range[side]);  // negative while the limit is passed
+      if (s >= 0) continue;
+      const int row_index = 2 * static_cast<int>(t) + side;
+      btMultiBodySolverConstraint& row = rows.expandNonInitializing();
+      init_row(row, this, row_index, data);
+      const btScalar free_velocity = fillMultiBodyConstraint(row, data, jacobianA(row_index), nullptr, zero, zero,
+                                                             zero, zero, 0, info, 0, kUnbounded);
+      const double s_dot0 = sign * length_rate0;
+      set_soft_target(row, free_velocity, s_dot0 + dt * reference_acceleration(tendon.softness, s, s_dot0),
+                      tendon.softness.impedance);
     }
   }
 }

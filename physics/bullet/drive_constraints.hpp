@@ -66,13 +66,15 @@ class SoftWeldConstraint final : public StepStartRows {
 
 // Per 1-DoF joint: a passive row whose impulse is -c dt v1 - a (v1 - v0) (implicit-Euler damping
 // c with the armature a added to the joint's inertia, stable for stiff damping on light links),
-// and soft unilateral rows at its limits, active while a limit is passed.
+// a dry-friction row that holds the joint still with at most the friction-loss torque, and soft
+// unilateral rows at its limits, active while a limit is passed.
 class JointDrivesConstraint final : public StepStartRows {
  public:
   struct Joint {
     int link;  // Bullet link index
     double damping = 0;
     double armature = 0;
+    double friction_loss = 0;
     std::optional<std::array<double, 2>> limits;
     Softness limit_softness;
   };
@@ -83,6 +85,24 @@ class JointDrivesConstraint final : public StepStartRows {
 
  private:
   std::vector<Joint> joints_;
+};
+
+// Fixed tendons of one multibody: L = sum coef_i q_i kept in [lower, upper] by two soft
+// unilateral rows per tendon, active while L is outside (MuJoCo's tendon limits).
+class TendonLimitsConstraint final : public StepStartRows {
+ public:
+  struct Tendon {
+    std::vector<std::pair<int, double>> terms;  // Bullet link, coefficient
+    std::array<double, 2> range;
+    Softness softness;
+  };
+  TendonLimitsConstraint(btMultiBody* body, std::vector<Tendon> tendons);
+
+  void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
+                            const btContactSolverInfo& info) override;
+
+ private:
+  std::vector<Tendon> tendons_;
 };
 
 }  // namespace goalbench::physics::bullet

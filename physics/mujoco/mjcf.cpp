@@ -198,7 +198,7 @@ void Writer::articulation_body(std::ostringstream& out, int k, int i, const std:
     out << in << "<joint" << attr("name", escape(result_.link_joints[k][i]))
         << attr("type", j.type == JointType::Revolute ? "hinge" : "slide") << attr("pos", "0 0 0")
         << attr("axis", vec(j.axis.normalized())) << attr("ref", "0") << attr("damping", num(j.damping))
-        << attr("armature", num(j.armature));
+        << attr("armature", num(j.armature)) << attr("frictionloss", num(j.friction_loss));
     if (j.limits)
       out << attr("range", nums({(*j.limits)[0], (*j.limits)[1]})) << attr("solreflimit", softness_ref(j.limit_softness))
           << attr("solimplimit", softness_imp(j.limit_softness));
@@ -318,6 +318,17 @@ CompiledMjcf Writer::run() {
     actuators << "/>\n";
   }
 
+  std::ostringstream tendons;
+  for (const FixedTendon& t : s.tendons) {
+    tendons << "    <fixed" << attr("name", escape(unique("tendon/" + t.name))) << attr("limited", "true")
+            << attr("range", nums({t.range[0], t.range[1]})) << attr("solreflimit", softness_ref(t.softness))
+            << attr("solimplimit", softness_imp(t.softness)) << ">\n";
+    for (const FixedTendon::Term& term : t.terms)
+      tendons << "      <joint" << attr("joint", escape(result_.link_joints.at(t.articulation).at(term.link)))
+              << attr("coef", num(term.coef)) << "/>\n";
+    tendons << "    </fixed>\n";
+  }
+
   std::ostringstream xml;
   xml << "<mujoco model=\"goalbench\">\n"
       << "  <compiler angle=\"radian\" inertiafromgeom=\"false\" autolimits=\"true\"/>\n"
@@ -328,6 +339,7 @@ CompiledMjcf Writer::run() {
   xml << "  <worldbody>\n" << planes.str() << world.str() << "  </worldbody>\n";
   if (!s.contact_exclusions.empty()) xml << "  <contact>\n" << contact.str() << "  </contact>\n";
   if (!s.welds.empty()) xml << "  <equality>\n" << equality.str() << "  </equality>\n";
+  if (!s.tendons.empty()) xml << "  <tendon>\n" << tendons.str() << "  </tendon>\n";
   if (!s.servos.empty()) xml << "  <actuator>\n" << actuators.str() << "  </actuator>\n";
   xml << "</mujoco>\n";
   result_.xml = xml.str();

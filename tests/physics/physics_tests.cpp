@@ -317,6 +317,71 @@ TEST_P(Physics, JointLimitsHold) {
   EXPECT_GT(world->joint_position(0, 2), 0.09);
 }
 
+// A 1 kg cart held by dry friction of 1 N, pushed by a servo whose force saturates at `push`.
+double cart_travel_under_push(const std::string& backend, double push) {
+  Scene s = slider_scene(1.0);
+  s.articulations[0].links[1].joint.friction_loss = 1.0;
+  PositionServo servo;
+  servo.name = "push";
+  servo.link = 1;
+  servo.kp = 1e4;
+  servo.force_range = std::array<double, 2>{-push, push};
+  s.servos.push_back(servo);
+  auto world = make_world(s, backend);
+  world->set_servo_control(0, 10.0);
+  world->step(500);  // 1 s
+  return world->joint_position(0, 1);
+}
+
+TEST_P(Physics, FrictionLossHoldsAgainstASmallerForceAndYieldsToALarger) {
+  // MuJoCo's friction loss is soft: it creeps ~0.5 mm, where without friction the cart would go 0.25 m.
+  EXPECT_LT(std::abs(cart_travel_under_push(GetParam(), 0.5)), 1e-3);
+  // 2 N against 1 N of friction: 1 m/s^2 for 1 s travels 0.5 m.
+  EXPECT_NEAR(cart_travel_under_push(GetParam(), 2.0), 0.5, 0.01);
+}
+
+TEST_P(Physics, FixedTendonCouplesAnUndrivenJointWithinItsRange) {
+  // Two hinges about z in a chain, no gravity; a servo turns the first to 0.5 rad and a tendon
+  // q1 - q2 in [-0.01, 0.01] must bring the undriven second along.
+  Scene s;
+  s.gravity = Vec3::Zero();
+  Articulation a;
+  a.name = "finger";
+  a.links.push_back(root_link());
+  for (int i = 1; i <= 2; ++i) {
+    Link l;
+    l.name = "phalanx" + std::to_string(i);
+    l.parent = i - 1;
+    l.joint.name = "hinge" + std::to_string(i);
+    l.joint.type = JointType::Revolute;
+    l.joint.origin.position = Vec3(i == 1 ? 0.0 : 0.1, 0, 0);
+    l.inertial = solid_box(0.05, Vec3(0.05, 0.01, 0.01));
+    l.inertial.com = Vec3(0.05, 0, 0);
+    l.collision.push_back(box(Vec3(0.05, 0.01, 0.01)));
+    l.collision.back().local.position = l.inertial.com;
+    a.links.push_back(l);
+  }
+  s.articulations.push_back(a);
+  PositionServo servo;
+  servo.name = "hinge1";
+  servo.link = 1;
+  servo.kp = 1.0;
+  servo.kv = 0.2;
+  s.servos.push_back(servo);
+  auto coupled = s;
+  coupled.tendons.push_back({"coupling", 0, {{1, 1.0}, {2, -1.0}}, {-0.01, 0.01}, Softness{}});
+  auto free_world = make_world(s, GetParam());
+  auto coupled_world = make_world(coupled, GetParam());
+  for (World* w : {free_world.get(), coupled_world.get()}) {
+    w->set_servo_control(0, 0.5);
+    w->step(2000);
+  }
+  EXPECT_NEAR(coupled_world->joint_position(0, 1), 0.5, 0.02);
+  EXPECT_LT(std::abs(coupled_world->joint_position(0, 1) - coupled_world->joint_position(0, 2)), 0.015);
+  // Without the tendon the second hinge is left behind (it swings back as the first turns).
+  EXPECT_GT(std::abs(free_world->joint_position(0, 1) - free_world->joint_position(0, 2)), 0.1);
+}
+
 TEST_P(Physics, BadScenesAreRefusedWithTheElementNamed) {
   Scene s = drop_scene();
   s.bodies[1].inertial.mass = -1;
@@ -325,6 +390,14 @@ TEST_P(Physics, BadScenesAreRefusedWithTheElementNamed) {
     FAIL() << "accepted a negative mass";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("body 'box'"), std::string::npos) << e.what();
+  }
+  Scene tendon = drop_scene();
+  tendon.tendons.push_back({"loose", 0, {{1, 1.0}}, {0.1, -0.1}, Softness{}});
+  try {
+    make_world(tendon, GetParam());
+    FAIL() << "accepted a tendon range with lower > upper";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("tendon 'loose'"), std::string::npos) << e.what();
   }
   Scene t = drop_scene();
   t.articulations[0].links[2].parent = 5;
