@@ -73,9 +73,11 @@ btScalar larger_spinning(const btCollisionObject* a, const btCollisionObject* b)
   return std::max(a->getSpinningFriction(), b->getSpinningFriction());
 }
 
-// Revolute joints whose armature is large enough to carry their damping explicitly (c dt / a <= 0.2).
+// Revolute joints whose armature is large enough to carry their damping and dry friction
+// explicitly (c dt / a <= 0.2).
 bool folds_armature(const Joint& j, double dt) {
-  return j.type == JointType::Revolute && j.armature > 0 && j.damping * dt <= 0.2 * j.armature;
+  // The tolerance keeps models written at the bound (the Shadow hand: c dt = 0.2 a) on one side.
+  return j.type == JointType::Revolute && j.armature > 0 && j.damping * dt <= 0.2 * j.armature * (1 + 1e-9);
 }
 
 
@@ -203,11 +205,14 @@ class BulletWorld final : public World {
   std::vector<BodyData> bodies_;
   std::vector<SoftWeldConstraint*> welds_;
   std::vector<bullet::StepStartRows*> step_start_rows_;
-  struct ExplicitDamping {
+  // Passive joint forces applied as torques, for joints whose armature keeps them stable.
+  struct ExplicitPassive {
     int articulation, link;  // Bullet link
     double damping;
+    double friction_loss;
+    double own_inertia;  // the link's own (with its armature) about the axis: at most what a torque moves
   };
-  std::vector<ExplicitDamping> explicit_damping_;
+  std::vector<ExplicitPassive> explicit_passive_;
   std::vector<double> controls_;
   std::vector<Pose> weld_targets_;
   double time_ = 0;
@@ -507,9 +512,13 @@ void BulletWorld::build_articulation(int index) {
   for (int b = 1; b <= num_links; ++b) {
     const Joint& j = desc.links[a.moving[b - 1]].joint;
     if (folds_armature(j, scene_.timestep)) {
-      if (j.damping > 0) explicit_damping_.push_back({index, b - 1, j.damping});
-      if (j.limits || j.friction_loss > 0)
-        driven.push_back({b - 1, 0.0, 0.0, j.friction_loss, j.limits, j.limit_softness});
+      if (j.damping > 0 || j.friction_loss > 0) {
+        const MassProperties& own = gathered[b].mass;  // in the link frame, the joint at its origin
+        const Vec3 axis = j.axis.normalized();
+        const double inertia = axis.dot(own.inertia * axis) + own.mass * axis.cross(own.com).squaredNorm();
+        explicit_passive_.push_back({index, b - 1, j.damping, j.friction_loss, inertia});
+      }
+      if (j.limits) driven.push_back({b - 1, 0.0, 0.0, 0.0, j.limits, j.limit_softness});
     } else if (j.damping > 0 || j.armature > 0 || j.friction_loss > 0 || j.limits) {
       driven.push_back({b - 1, j.damping, j.armature, j.friction_loss, j.limits, j.limit_softness});
     }
@@ -614,9 +623,15 @@ void BulletWorld::step(int n) {
       if (servo.force_range) force = std::clamp(force, (*servo.force_range)[0], (*servo.force_range)[1]);
       body->addJointTorque(link, force);
     }
-    for (const ExplicitDamping& d : explicit_damping_) {
-      btMultiBody* body = articulations_[d.articulation].body.get();
-      body->addJointTorque(d.link, -d.damping * body->getJointVel(d.link));
+    for (const ExplicitPassive& p : explicit_passive_) {
+      btMultiBody* body = articulations_[p.articulation].body.get();
+      const double v = body->getJointVel(p.link);
+      // Dry friction as a torque (a solver row per joint would cost a pass over the tree each): at
+      // most the friction loss, and with the damping no more than stops the link's own inertia
+      // within the step, so it holds a load below the friction loss to a creep of one step's gain.
+      const double stopping = std::max(0.0, p.own_inertia / scene_.timestep - p.damping) * std::abs(v);
+      const double friction = std::copysign(std::min(p.friction_loss, stopping), v);
+      body->addJointTorque(p.link, -p.damping * v - friction);
     }
     for (bullet::StepStartRows* rows : step_start_rows_) rows->capture_start_velocities();
     world_->stepSimulation(scene_.timestep, 0, scene_.timestep);

@@ -315,7 +315,10 @@ void MujocoWorld::restore(const State& s) {
   }
   // mj_forward ends by storing its solution as the next warm start; the saved one is what the
   // original trajectory stepped from (its solution from a different warm start differs in the last bits).
+  // It also normalises free-joint quaternions in qpos, which the next mj_step would do again: put
+  // back the saved ones, so that step normalises the same bits the original did.
   mj_forward(m_.get(), d_.get());
+  std::copy(s.values.begin(), s.values.begin() + m.nq, d.qpos);
   std::copy(s.values.begin() + warmstart_at, s.values.begin() + warmstart_at + m.nv, d.qacc_warmstart);
 }
 

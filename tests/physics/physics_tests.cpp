@@ -340,6 +340,30 @@ TEST_P(Physics, FrictionLossHoldsAgainstASmallerForceAndYieldsToALarger) {
   EXPECT_NEAR(cart_travel_under_push(GetParam(), 2.0), 0.5, 0.01);
 }
 
+// The same on a hinge with armature (Bullet applies that friction as a bounded torque): the 1 kg
+// bob 0.5 m out, 0.05 N·m of friction, no gravity.
+double hinge_turn_under_push(const std::string& backend, double push) {
+  Scene s = pendulum_scene(0.01, 0.0);
+  s.gravity = Vec3::Zero();
+  s.articulations[0].links[1].joint.friction_loss = 0.05;
+  PositionServo servo;
+  servo.name = "push";
+  servo.link = 1;
+  servo.kp = 1e4;
+  servo.force_range = std::array<double, 2>{-push, push};
+  s.servos.push_back(servo);
+  auto world = make_world(s, backend);
+  world->set_servo_control(0, 10.0);
+  world->step(1000);  // 1 s
+  return world->joint_position(0, 1);
+}
+
+TEST_P(Physics, FrictionLossOnAHingeWithArmatureHoldsAndYieldsAlike) {
+  EXPECT_LT(std::abs(hinge_turn_under_push(GetParam(), 0.025)), 1e-3);
+  // 0.05 N·m net on 0.25 + 1e-4 + 0.01 kg m^2 for 1 s: 0.0961 rad.
+  EXPECT_NEAR(hinge_turn_under_push(GetParam(), 0.1), 0.0961, 0.003);
+}
+
 TEST_P(Physics, FixedTendonCouplesAnUndrivenJointWithinItsRange) {
   // Two hinges about z in a chain, no gravity; a servo turns the first to 0.5 rad and a tendon
   // q1 - q2 in [-0.01, 0.01] must bring the undriven second along.
