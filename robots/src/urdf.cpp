@@ -1,6 +1,6 @@
 // URDF -> physics::Articulation. urdfdom parses and checks the standard elements; a second pass over
 // the same text with tinyxml (urdfdom's own parser) reads what urdfdom drops: the joints' document
-// order and the <goalbench> and <contact> extensions.
+// order and the <goalbench> (armature, capsule) and <contact> extensions.
 #include "goalbench/robots/urdf.hpp"
 
 #include <console_bridge/console.h>
@@ -62,7 +62,44 @@ struct Extras {
   std::map<std::string, int> joint_order;  // position of each <joint> in the file
   std::map<std::string, double> armature;  // <goalbench armature> by joint
   std::map<std::string, physics::Material> contact;  // <contact> by link
+  // By link: which of its <collision> / <visual> elements (in document order, as urdfdom's
+  // collision_array / visual_array) carry <goalbench shape="capsule"/>.
+  std::map<std::string, std::vector<bool>> capsule_collision;
+  std::map<std::string, std::vector<bool>> capsule_visual;
 };
+
+// <goalbench shape="capsule"/> inside each <collision> or <visual> (`tag`) of a link, in document
+// order. Only a cylinder can become a capsule; any other shape value is refused.
+std::vector<bool> read_capsules(const TiXmlElement& link, const char* tag, const std::string& where) {
+  const std::string name = link.Attribute("name");
+  std::vector<bool> capsules;
+  for (const TiXmlElement* element = link.FirstChildElement(tag); element != nullptr;
+       element = element->NextSiblingElement(tag)) {
+    bool capsule = false;
+    for (const TiXmlElement* ext = element->FirstChildElement("goalbench"); ext != nullptr;
+         ext = ext->NextSiblingElement("goalbench")) {
+      const char* shape = ext->Attribute("shape");
+      if (shape == nullptr) continue;
+      const auto fail = [&](const std::string& problem) {
+        return AssetError(where + ": link " + quoted(name) + ": <" + tag + "> #" +
+                          std::to_string(capsules.size() + 1) + ": <goalbench shape=" +
+                          quoted(shape) + ">: " + problem);
+      };
+      if (std::string_view(shape) != "capsule") {
+        throw fail("unknown shape (the only one is 'capsule')");
+      }
+      const TiXmlElement* geometry = element->FirstChildElement("geometry");
+      // urdfdom reads the first element inside <geometry> as the shape.
+      const TiXmlElement* primitive = geometry == nullptr ? nullptr : geometry->FirstChildElement();
+      if (primitive == nullptr || std::string_view(primitive->Value()) != "cylinder") {
+        throw fail("needs a <cylinder radius length> geometry to turn into a capsule");
+      }
+      capsule = true;
+    }
+    capsules.push_back(capsule);
+  }
+  return capsules;
+}
 
 Extras read_extras(const std::string& text, const std::string& where) {
   TiXmlDocument doc;
@@ -87,9 +124,11 @@ Extras read_extras(const std::string& text, const std::string& where) {
   }
   for (const TiXmlElement* link = robot->FirstChildElement("link"); link != nullptr;
        link = link->NextSiblingElement("link")) {
+    const std::string name = link->Attribute("name");
+    extras.capsule_collision[name] = read_capsules(*link, "collision", where);
+    extras.capsule_visual[name] = read_capsules(*link, "visual", where);
     const TiXmlElement* contact = link->FirstChildElement("contact");
     if (contact == nullptr) continue;
-    const std::string name = link->Attribute("name");
     physics::Material material;
     const std::pair<const char*, double*> fields[] = {
         {"lateral_friction", &material.sliding_friction},
@@ -177,15 +216,28 @@ class UrdfReader {
     if (link.inertial) out.inertial = convert_inertial(*link.inertial);
 
     const auto contact = extras_.contact.find(link.name);
-    for (const auto& collision : link.collision_array) {
+    const std::vector<bool>& capsule_collision = extras_.capsule_collision.at(link.name);
+    const std::vector<bool>& capsule_visual = extras_.capsule_visual.at(link.name);
+    // urdfdom keeps every <collision> and <visual> in document order; a mismatch would pair the
+    // extension with the wrong element.
+    if (capsule_collision.size() != link.collision_array.size() ||
+        capsule_visual.size() != link.visual_array.size()) {
+      throw AssetError(where_ + ": link " + quoted(link.name) +
+                       ": the <collision>/<visual> elements do not match urdfdom's");
+    }
+    for (std::size_t i = 0; i < link.collision_array.size(); ++i) {
+      const auto& collision = link.collision_array[i];
       physics::Shape shape = convert_shape(*collision->geometry, collision->origin, link.name);
+      if (capsule_collision[i]) make_capsule(shape, link.name);
       shape.name = collision->name;
       if (contact != extras_.contact.end()) shape.material = contact->second;
       out.collision.push_back(std::move(shape));
     }
-    for (const auto& visual : link.visual_array) {
+    for (std::size_t i = 0; i < link.visual_array.size(); ++i) {
+      const auto& visual = link.visual_array[i];
       if (!options_.load_visual_meshes && visual->geometry->type == urdf::Geometry::MESH) continue;
       physics::Shape shape = convert_shape(*visual->geometry, visual->origin, link.name);
+      if (capsule_visual[i]) make_capsule(shape, link.name);
       shape.name = visual->name;
       // A visual names a material defined at robot level (or in an earlier link), or defines it.
       if (const auto named = model_->getMaterial(visual->material_name)) {
@@ -237,11 +289,26 @@ class UrdfReader {
       }
       out.limits = std::array<double, 2>{joint.limits->lower, joint.limits->upper};
     }
-    if (joint.dynamics) out.damping = joint.dynamics->damping;
+    if (joint.dynamics) {
+      out.damping = joint.dynamics->damping;
+      out.friction_loss = joint.dynamics->friction;
+      if (out.friction_loss < 0.0) throw fail("<dynamics friction> must be >= 0");
+    }
     if (const auto it = extras_.armature.find(joint.name); it != extras_.armature.end()) {
       out.armature = it->second;
     }
     return out;
+  }
+
+  // A cylinder (radius, half length) read as a capsule: the same radius, and the half length of
+  // its cylindrical part (MuJoCo's capsule size), the caps reaching beyond. read_extras checked
+  // that the geometry is a cylinder; urdfdom must agree.
+  void make_capsule(physics::Shape& shape, const std::string& link) const {
+    if (shape.type != physics::ShapeType::Cylinder) {
+      throw AssetError(where_ + ": link " + quoted(link) +
+                       ": <goalbench shape='capsule'> on a shape that is not a cylinder");
+    }
+    shape.type = physics::ShapeType::Capsule;
   }
 
   // URDF gives the tensor in the inertial frame (origin xyz rpy); ours is about the COM in the

@@ -83,6 +83,54 @@ TEST(LoadUrdf, ShapesInertialsAndJoints) {
   EXPECT_TRUE(arm.collision[1].size.head<2>().isApprox(Eigen::Vector2d(0.05, 0.2)));
 }
 
+TEST(LoadUrdf, DynamicsFrictionIsFrictionLoss) {
+  const physics::Articulation robot = load_urdf(data_dir / "shapes.urdf");
+  EXPECT_DOUBLE_EQ(robot.links[1].joint.friction_loss, 3.0);  // <dynamics friction="3">
+  EXPECT_EQ(robot.links[0].joint.friction_loss, 0.0);
+}
+
+TEST(LoadUrdf, CapsuleExtensionTurnsThatCylinderIntoACapsule) {
+  const physics::Articulation robot = load_urdf(data_dir / "capsules.urdf");
+  ASSERT_EQ(robot.links.size(), 1u);
+  const physics::Link& finger = robot.links[0];
+  ASSERT_EQ(finger.collision.size(), 4u);
+  using physics::ShapeType;
+  EXPECT_EQ(finger.collision[0].type, ShapeType::Cylinder);
+  EXPECT_EQ(finger.collision[0].name, "plain");
+  EXPECT_TRUE(finger.collision[0].size.head<2>().isApprox(Eigen::Vector2d(0.02, 0.05)));
+
+  // MuJoCo's capsule: radius, and half the length of the cylindrical part.
+  const physics::Shape& pad = finger.collision[1];
+  EXPECT_EQ(pad.type, ShapeType::Capsule);
+  EXPECT_EQ(pad.name, "pad");
+  EXPECT_DOUBLE_EQ(pad.size.x(), 0.01);
+  EXPECT_DOUBLE_EQ(pad.size.y(), 0.0225);
+  EXPECT_TRUE(pad.local.position.isApprox(physics::Vec3(0, 0, 0.0225)));
+
+  EXPECT_EQ(finger.collision[2].type, ShapeType::Box);
+  const physics::Shape& tip = finger.collision[3];
+  EXPECT_EQ(tip.type, ShapeType::Capsule);  // the extension may come before the geometry
+  EXPECT_DOUBLE_EQ(tip.size.x(), 0.00705);
+  EXPECT_DOUBLE_EQ(tip.size.y(), 0.012);
+  EXPECT_NEAR(tip.local.orientation.angularDistance(
+                  physics::Quat(Eigen::AngleAxisd(std::numbers::pi / 2, physics::Vec3::UnitX()))),
+              0.0, 1e-12);
+
+  ASSERT_EQ(finger.visual.size(), 3u);
+  EXPECT_EQ(finger.visual[0].type, ShapeType::Mesh);
+  EXPECT_EQ(finger.visual[1].type, ShapeType::Capsule);
+  EXPECT_DOUBLE_EQ(finger.visual[1].size.y(), 0.0225);
+  EXPECT_EQ(finger.visual[2].type, ShapeType::Cylinder);
+
+  // Visual meshes left out: the capsule still lands on the right visual.
+  UrdfOptions no_visual_meshes;
+  no_visual_meshes.load_visual_meshes = false;
+  const physics::Articulation headless = load_urdf(data_dir / "capsules.urdf", no_visual_meshes);
+  ASSERT_EQ(headless.links[0].visual.size(), 2u);
+  EXPECT_EQ(headless.links[0].visual[0].type, ShapeType::Capsule);
+  EXPECT_EQ(headless.links[0].visual[1].type, ShapeType::Cylinder);
+}
+
 TEST(LoadUrdf, MeshesResolveAndAreSharedWithinALoad) {
   const physics::Articulation robot = load_urdf(data_dir / "shapes.urdf");
   const physics::Link& arm = robot.links[1];
@@ -234,6 +282,30 @@ TEST_F(BadUrdf, UnsupportedJointsAndExtensions) {
       R"(<joint name="j" type="fixed"><parent link="a"/><child link="b"/>
          <goalbench armature="heavy"/></joint>)"));
   EXPECT_THAT(message_of(armature), AllOf(HasSubstr("'j'"), HasSubstr("armature")));
+}
+
+TEST_F(BadUrdf, CapsuleExtensionMisused) {
+  const auto robot = [](const std::string& element) {
+    return R"(<robot name="r"><link name="finger">)" + element + "</link></robot>";
+  };
+  const fs::path unknown = write_urdf(robot(
+      R"(<collision><geometry><cylinder radius="0.01" length="0.02"/></geometry>
+         <goalbench shape="foo"/></collision>)"));
+  EXPECT_THAT(message_of(unknown), AllOf(HasSubstr(unknown.string()), HasSubstr("'finger'"),
+                                         HasSubstr("'foo'"), HasSubstr("unknown shape")));
+
+  const fs::path on_a_box = write_urdf(robot(
+      R"(<visual><geometry><box size="0.1 0.1 0.1"/></geometry>
+         <goalbench shape="capsule"/></visual>)"));
+  EXPECT_THAT(message_of(on_a_box),
+              AllOf(HasSubstr(on_a_box.string()), HasSubstr("'finger'"), HasSubstr("<visual>"),
+                    HasSubstr("needs a <cylinder")));
+
+  const fs::path friction = write_urdf(
+      R"(<robot name="r"><link name="a"/><link name="b"/>
+         <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+         <limit lower="0" upper="1" effort="1" velocity="1"/><dynamics friction="-1"/></joint></robot>)");
+  EXPECT_THAT(message_of(friction), AllOf(HasSubstr("'j'"), HasSubstr("friction")));
 }
 
 }  // namespace

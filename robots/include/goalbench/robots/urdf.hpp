@@ -28,10 +28,17 @@ struct UrdfOptions {
 // Reads a URDF file into an articulation: links in tree order (root first, children in the order
 // of their joints in the file, as pybullet numbers them), joints with limits and dynamics,
 // inertials, collision and visual shapes with meshes loaded. Continuous joints become revolute
-// joints without limits; floating and planar joints are refused. Also read, beyond standard URDF:
-// <goalbench armature="A"/> inside a <joint> (Joint::armature), and pybullet's <contact> inside a
-// <link> (lateral_friction, spinning_friction, rolling_friction, restitution: the Material of the
-// link's collision shapes). Throws AssetError.
+// joints without limits; floating and planar joints are refused. <dynamics damping friction> are
+// Joint::damping and Joint::friction_loss (dry friction, MuJoCo's frictionloss). Also read, beyond
+// standard URDF:
+// - <goalbench armature="A"/> inside a <joint> (Joint::armature);
+// - <goalbench shape="capsule"/> inside a <collision> or <visual> whose geometry is
+//   <cylinder radius="r" length="l"/>: a ShapeType::Capsule of size (r, l/2), MuJoCo's capsule
+//   (l is the length of the cylindrical part; the hemispherical caps reach r beyond each end).
+//   Any other shape value, or a capsule on a geometry that is not a cylinder, is refused;
+// - pybullet's <contact> inside a <link> (lateral_friction, spinning_friction, rolling_friction,
+//   restitution: the Material of the link's collision shapes).
+// Throws AssetError.
 physics::Articulation load_urdf(const std::filesystem::path& file, const UrdfOptions& options = {});
 
 // Reads a mesh file (STL, OBJ, DAE, ...). Throws AssetError naming the file.
