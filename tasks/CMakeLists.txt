@@ -5,6 +5,8 @@ add_library(goalbench_tasks
   src/policies.cpp
   fetch/fetch.cpp
   fetch/fetch_expert.cpp
+  hand/hand.cpp
+  hand/hand_goals.cpp
   maze/maze.cpp
   panda/panda.cpp
   panda/panda_ik.cpp

@@ -2,6 +2,7 @@
 
 #include "../fetch/fetch.hpp"
 #include "../fetch/fetch_expert.hpp"
+#include "../hand/hand.hpp"
 #include "../maze/maze.hpp"
 #include "../panda/panda.hpp"
 
@@ -20,6 +21,9 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
     for (auto config : {fetch::reach_config(), fetch::push_config(), fetch::slide_config(),
                         fetch::pick_and_place_config()})
       t.emplace_back(config.id, [config](const EnvOptions& o) { return std::make_unique<fetch::FetchEnv>(config, o); });
+    t.emplace_back("HandReach-v0", [](const EnvOptions& o) { return std::make_unique<hand::HandReachEnv>(o); });
+    for (const auto& config : hand::manipulate_configs())
+      t.emplace_back(config.id, [config](const EnvOptions& o) { return std::make_unique<hand::HandManipulateEnv>(config, o); });
     for (const auto& config : panda::all_configs())
       t.emplace_back(config.id, [config](const EnvOptions& o) { return std::make_unique<panda::PandaEnv>(config, o); });
     for (const maze::MazeLayout* layout : {&maze::maze_a(), &maze::maze_b(), &maze::maze_c()})

@@ -24,6 +24,20 @@ class EnvContract : public ::testing::TestWithParam<std::tuple<std::string, std:
   std::unique_ptr<Env> env;
 };
 
+// A goal beyond the threshold from `goal`: far along the first coordinate, or, for goal spaces that
+// ignore it (the hand's rotation tasks measure only the quaternion), another of the task's goals.
+Vector far_from(const Env& env, const Vector& goal) {
+  Vector far = goal;
+  far[0] += 10 * env.spec().distance_threshold + 1.0;
+  Rng rng(99);
+  for (int tries = 0; tries < 100; ++tries) {
+    if (env.goal_distance(far.transpose(), goal.transpose())[0] >= env.spec().distance_threshold) return far;
+    far = env.sample_goal(rng);
+  }
+  ADD_FAILURE() << "no goal of the task lies beyond the threshold from " << goal.transpose();
+  return far;
+}
+
 Vector fixed_action(const TaskSpec& spec, int t) {
   Vector a(spec.action_dim);
   for (int i = 0; i < spec.action_dim; ++i) a[i] = std::sin(0.7 * t + 1.3 * i);
@@ -47,10 +61,14 @@ TEST_P(EnvContract, RewardAndSuccessFollowTheDistanceAndThreshold) {
   const double th = spec.distance_threshold;
   env->reset(2);
   Rng rng(7);
-  const Vector base = env->sample_goal(rng);
+  // A goal at zero distance from itself: the pen's reference distance (tasks.md §5.3) rebuilds the
+  // quaternion from Euler angles and, by its sign, calls ~7.5% of orientations far from themselves.
+  Vector base = env->sample_goal(rng);
+  for (int tries = 0; tries < 100 && env->goal_distance(base.transpose(), base.transpose())[0] >= th; ++tries)
+    base = env->sample_goal(rng);
   // Rows at distances just inside, at, and beyond the threshold along a fixed direction.
-  const std::vector<double> distances = {0.0, 0.5 * th, 0.999 * th, th, 1.001 * th, 3 * th};
-  GoalBatch achieved(distances.size(), spec.goal_dim), desired(distances.size(), spec.goal_dim);
+  const std::vector<double> distances = {0.0, 0.5 * th, 0.999 * th, th, 1.001 * th};
+  GoalBatch achieved(distances.size() + 1, spec.goal_dim), desired(distances.size() + 1, spec.goal_dim);
   Vector dir = Vector::Ones(spec.goal_dim);
   // Orthogonal to the goal itself, so that goal spaces that measure angles (PandaFlip's
   // quaternions) see the distance grow along it too; Euclidean ones are indifferent.
@@ -61,16 +79,19 @@ TEST_P(EnvContract, RewardAndSuccessFollowTheDistanceAndThreshold) {
     desired.row(i) = base.transpose();
     achieved.row(i) = (base + dir * distances[i]).transpose();
   }
+  const std::size_t far = distances.size();
+  desired.row(far) = base.transpose();
+  achieved.row(far) = far_from(*env, base).transpose();
   const Vector d = env->goal_distance(achieved, desired);
   const Vector reward = env->compute_reward(achieved, desired);
   const Vector success = env->is_success(achieved, desired);
-  for (std::size_t i = 0; i < distances.size(); ++i) {
+  for (std::size_t i = 0; i <= far; ++i) {
     const bool inside = d[i] < th;
     EXPECT_EQ(reward[i], inside ? 0.0 : -1.0) << "row " << i << " distance " << d[i];
     EXPECT_EQ(success[i], inside ? 1.0 : 0.0);
   }
   EXPECT_EQ(reward[0], 0.0);
-  EXPECT_EQ(reward[5], -1.0);
+  EXPECT_EQ(reward[far], -1.0);
   // The reward step() returns agrees with compute_reward on the same goals.
   const StepResult r = env->step(Vector::Zero(spec.action_dim));
   const Vector again = env->compute_reward(r.observation.achieved_goal.transpose(), r.observation.desired_goal.transpose());
@@ -116,8 +137,7 @@ TEST_P(EnvContract, SetGoalMidEpisodeTakesEffectAtOnce) {
   const Vector here = env->compute_reward(before.achieved_goal.transpose(), env->observe().desired_goal.transpose());
   EXPECT_EQ(here[0], 0.0);
   // A goal far away: the step's reward is -1 and desired_goal is the new one.
-  Vector far = before.achieved_goal;
-  far[0] += 10 * env->spec().distance_threshold + 1.0;
+  const Vector far = far_from(*env, before.achieved_goal);
   env->set_goal(far);
   const StepResult r = env->step(Vector::Zero(env->spec().action_dim));
   EXPECT_EQ(r.observation.desired_goal, far);
@@ -134,18 +154,27 @@ TEST_P(EnvContract, EpisodeTruncatesAtItsLength) {
   EXPECT_TRUE(r.truncated);
 }
 
+// The goal set to where the next step will take the achieved goal (found by stepping ahead and
+// restoring), so that the step succeeds whatever the task does with the action.
+Vector goal_the_next_step_reaches(Env& env, const Vector& action) {
+  const EnvState here = env.save_state();
+  const Vector reached = env.step(action).observation.achieved_goal;
+  env.restore_state(here);
+  return reached;
+}
+
 TEST_P(EnvContract, TerminatesOnSuccessOnlyWhenAsked) {
+  const Vector zero = Vector::Zero(env->spec().action_dim);
   env->set_terminate_on_success(true);
   env->reset(6);
-  env->step(Vector::Zero(env->spec().action_dim));
-  env->set_goal(env->observe().achieved_goal);
-  // The goal sits where the achieved goal is; a zero action keeps it within the threshold.
-  StepResult r = env->step(Vector::Zero(env->spec().action_dim));
+  env->step(zero);
+  env->set_goal(goal_the_next_step_reaches(*env, zero));
+  StepResult r = env->step(zero);
   EXPECT_TRUE(r.is_success);
   EXPECT_TRUE(r.terminated);
   env->set_terminate_on_success(false);
-  env->set_goal(env->observe().achieved_goal);
-  r = env->step(Vector::Zero(env->spec().action_dim));
+  env->set_goal(goal_the_next_step_reaches(*env, zero));
+  r = env->step(zero);
   EXPECT_TRUE(r.is_success);
   EXPECT_FALSE(r.terminated);
 }
