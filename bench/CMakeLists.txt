@@ -1,9 +1,10 @@
 # ---- goalbench_reference --------------------------------------------------------------------
-# The Gymnasium-Robotics Fetch tasks on their original MJCF models in MuJoCo (Debian libmujoco
-# 2.2.2), with the Python env's logic in C++: the reference for `goalbench bench physics` and the
-# parity tests. MuJoCo stays private; the public header only needs Eigen.
+# The Gymnasium-Robotics Fetch and Shadow-hand tasks on their original MJCF models in MuJoCo
+# (Debian libmujoco 2.2.2), with the Python env's logic in C++: the reference for `goalbench bench
+# physics` and the parity tests. MuJoCo stays private; the public header only needs Eigen.
 add_library(goalbench_reference
-  reference/fetch_reference.cpp)
+  reference/fetch_reference.cpp
+  reference/hand_reference.cpp)
 target_include_directories(goalbench_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(goalbench_reference SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
 target_link_libraries(goalbench_reference

@@ -3,6 +3,7 @@
 
 #include "goalbench/physics/world.hpp"
 #include "goalbench/reference/fetch_reference.hpp"
+#include "goalbench/reference/hand_reference.hpp"
 #include "goalbench/tasks/registry.hpp"
 
 #include <nlohmann/json.hpp>
@@ -10,10 +11,12 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <iomanip>
 #include <limits>
 #include <optional>
 #include <sstream>
+#include <system_error>
 
 namespace goalbench::cli {
 namespace {
@@ -40,6 +43,33 @@ double our_steps_per_second(tasks::Env& env, tasks::Policy& policy, int steps, s
   }
   const double seconds = std::chrono::duration<double>(stepping).count();
   return seconds > 0.0 ? steps / seconds : std::numeric_limits<double>::infinity();
+}
+
+// The MuJoCo reference of a task id: the one place that knows the reference families (Fetch,
+// Shadow hand).
+struct Reference {
+  std::filesystem::path model_path;                                  // the MJCF it runs
+  std::function<double(int steps, unsigned seed)> steps_per_second;  // times it
+};
+
+// std::nullopt if the id has no reference. Its model file may still be missing.
+std::optional<Reference> find_reference(const std::string& id, const std::filesystem::path& reference_dir) {
+  auto listed = [&id](const std::vector<std::string>& ids) {
+    return std::find(ids.begin(), ids.end(), id) != ids.end();
+  };
+  if (listed(reference::fetch_reference_tasks())) {
+    const reference::FetchReferenceConfig config{id, reference_dir};
+    return Reference{reference_dir / reference::fetch_task_params(id).model_file, [config](int steps, unsigned seed) {
+                       return reference::reference_env_steps_per_second(config, steps, seed);
+                     }};
+  }
+  if (listed(reference::hand_reference_tasks())) {
+    const reference::HandReferenceConfig config{id, reference_dir};
+    return Reference{reference_dir / reference::hand_task_params(id).model_file, [config](int steps, unsigned seed) {
+                       return reference::hand_reference_env_steps_per_second(config, steps, seed);
+                     }};
+  }
+  return std::nullopt;
 }
 
 struct Row {
@@ -69,13 +99,6 @@ int run_bench_physics(const BenchPhysicsOptions& o, std::ostream& out, std::ostr
     ids.push_back(o.task);
   }
 
-  const std::vector<std::string>& reference_tasks = reference::fetch_reference_tasks();
-  auto has_reference = [&](const std::string& id) {
-    if (std::find(reference_tasks.begin(), reference_tasks.end(), id) == reference_tasks.end()) return false;
-    std::error_code ec;
-    return std::filesystem::is_regular_file(reference_dir / reference::fetch_task_params(id).model_file, ec);
-  };
-
   // Round sizes: N/2 and the rest, so that the rounds add up to N.
   std::vector<int> round_steps;
   for (int r = 0; r < kRounds; ++r) round_steps.push_back(o.steps / kRounds + (r < o.steps % kRounds ? 1 : 0));
@@ -87,17 +110,17 @@ int run_bench_physics(const BenchPhysicsOptions& o, std::ostream& out, std::ostr
     env_options.backend = backend;
     const auto env = tasks::make_env(id, env_options);  // not timed
     const auto policy = tasks::make_random_policy(env->spec().action_dim);
-    const bool with_reference = has_reference(id);
-    if (!with_reference && std::find(reference_tasks.begin(), reference_tasks.end(), id) != reference_tasks.end())
-      missing_reference = true;
-    const reference::FetchReferenceConfig config{id, reference_dir};
+    const std::optional<Reference> ref = find_reference(id, reference_dir);
+    std::error_code ec;
+    const bool with_reference = ref && std::filesystem::is_regular_file(ref->model_path, ec);
+    if (ref && !with_reference) missing_reference = true;
 
     Row row{id, backend, 0.0, std::nullopt};
     for (int r = 0; r < kRounds; ++r) {  // interleaved: ours, reference, ours, reference
       row.ours = std::max(row.ours, our_steps_per_second(*env, *policy, round_steps[r], o.seed));
       if (with_reference) {
-        const double ref = reference::reference_env_steps_per_second(config, round_steps[r], static_cast<unsigned>(o.seed));
-        row.reference = std::max(row.reference.value_or(0.0), ref);
+        const double sps = ref->steps_per_second(round_steps[r], static_cast<unsigned>(o.seed));
+        row.reference = std::max(row.reference.value_or(0.0), sps);
       }
     }
     rows.push_back(row);
