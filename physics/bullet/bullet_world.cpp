@@ -18,6 +18,7 @@
 #include <BulletCollision/CollisionShapes/btCapsuleShape.h>
 #include <BulletCollision/CollisionShapes/btCompoundShape.h>
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
+#include <BulletCollision/CollisionShapes/btConvexInternalShape.h>
 #include <BulletCollision/CollisionShapes/btCylinderShape.h>
 #include <BulletCollision/CollisionShapes/btSphereShape.h>
 #include <BulletDynamics/Dynamics/btRigidBody.h>
@@ -80,6 +81,38 @@ bool folds_armature(const Joint& j, double dt) {
   return j.type == JointType::Revolute && j.armature > 0 && j.damping * dt <= 0.2 * j.armature * (1 + 1e-9);
 }
 
+
+// An ellipsoid of semi-axes a: its support point in direction v is A^2 v / |A v| with A = diag(a).
+// Its core is the ellipsoid shrunk by the margin, which Bullet adds back around it.
+class EllipsoidShape final : public btConvexInternalShape {
+ public:
+  explicit EllipsoidShape(const btVector3& semi_axes) : semi_axes_(semi_axes) {
+    m_shapeType = CUSTOM_CONVEX_SHAPE_TYPE;
+    setMargin(kMargin);
+  }
+  void setMargin(btScalar margin) override {
+    btConvexInternalShape::setMargin(margin);
+    core_ = semi_axes_ - btVector3(margin, margin, margin);
+  }
+  btVector3 localGetSupportingVertexWithoutMargin(const btVector3& v) const override {
+    const btVector3 av = v * core_;
+    const btScalar n = av.length();
+    return n > SIMD_EPSILON ? av * core_ / n : btVector3(core_.x(), 0, 0);
+  }
+  void batchedUnitVectorGetSupportingVertexWithoutMargin(const btVector3* v, btVector3* out, int n) const override {
+    for (int i = 0; i < n; ++i) out[i] = localGetSupportingVertexWithoutMargin(v[i]);
+  }
+  void calculateLocalInertia(btScalar mass, btVector3& inertia) const override {
+    const btVector3 a2 = semi_axes_ * semi_axes_;
+    inertia = mass / 5 * btVector3(a2.y() + a2.z(), a2.x() + a2.z(), a2.x() + a2.y());
+  }
+  void getAabb(const btTransform& t, btVector3& lo, btVector3& hi) const override { getAabbSlow(t, lo, hi); }
+  const char* getName() const override { return "Ellipsoid"; }
+
+ private:
+  btVector3 semi_axes_;
+  btVector3 core_;
+};
 
 // Mass properties gathered in one frame, then put in their principal frame (Bullet wants a
 // diagonal inertia in the body's own frame).
@@ -340,23 +373,9 @@ btCollisionShape* BulletWorld::make_shape(const Shape& s, const std::string& own
       // would pair it with every collider in the broad phase.
       shape = std::make_unique<btBoxShape>(btVector3(500, 500, 0.5));
       break;
-    case ShapeType::Ellipsoid: {
-      // A hull of a latitude-longitude sampling of the ellipsoid.
-      auto hull = std::make_unique<btConvexHullShape>();
-      constexpr int kRings = 12, kSegments = 24;
-      for (int i = 0; i <= kRings; ++i) {
-        const double theta = M_PI * i / kRings;
-        for (int j = 0; j < kSegments; ++j) {
-          const double phi = 2 * M_PI * j / kSegments;
-          hull->addPoint(btVector3(s.size.x() * std::sin(theta) * std::cos(phi),
-                                   s.size.y() * std::sin(theta) * std::sin(phi), s.size.z() * std::cos(theta)),
-                         false);
-        }
-      }
-      hull->recalcLocalAabb();
-      shape = std::move(hull);
+    case ShapeType::Ellipsoid:
+      shape = std::make_unique<EllipsoidShape>(bt(s.size));
       break;
-    }
     case ShapeType::Mesh: {
       auto hull = std::make_unique<btConvexHullShape>();
       for (const Vec3& v : s.mesh->vertices) hull->addPoint(bt(v.cwiseProduct(s.size)), false);

@@ -86,6 +86,28 @@ TEST_P(Physics, BoxComesToRestOnTheFloorAndTouchesIt) {
   EXPECT_GE(touching, 3);  // a box rests on several points
 }
 
+// An egg (semi-axes 3, 3, 4 cm) rests at the height of the semi-axis it stands on: upright, and on
+// its side.
+TEST_P(Physics, EllipsoidRestsOnTheFloorAtItsSemiAxis) {
+  for (const auto& [tilt, height] : std::vector<std::pair<double, double>>{{0.0, 0.04}, {M_PI / 2, 0.03}}) {
+    Scene s;
+    s.bodies.push_back(floor_body());
+    Body egg;
+    egg.name = "egg";
+    egg.pose = {Vec3(0, 0, 0.1), Quat(Eigen::AngleAxisd(tilt, Vec3::UnitX()))};
+    egg.inertial.mass = 0.15;
+    egg.inertial.inertia = Mat3::Identity() * 1e-4;
+    Shape shape;
+    shape.type = ShapeType::Ellipsoid;
+    shape.size = Vec3(0.03, 0.03, 0.04);
+    egg.collision.push_back(shape);
+    s.bodies.push_back(egg);
+    auto world = make_world(s, GetParam());
+    world->step(1000);  // 2 s
+    EXPECT_NEAR(world->frame_pose(FrameRef::of_body(1)).position.z(), height, 1.5e-3) << "tilt " << tilt;
+  }
+}
+
 TEST_P(Physics, ContactsAreReportedRightAfterARestore) {
   auto world = make_world(drop_scene(), GetParam());
   world->step(500);  // the box rests on the floor
