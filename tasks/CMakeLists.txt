@@ -6,6 +6,7 @@ add_library(goalbench_tasks
   fetch/fetch.cpp
   fetch/fetch_expert.cpp
   hand/hand.cpp
+  hand/hand_expert.cpp
   hand/hand_goals.cpp
   maze/maze.cpp
   panda/panda.cpp

@@ -49,11 +49,20 @@ Pose mount_pose() {
   return {Vec3(1.0, 1.25, 0.15), q.normalized()};
 }
 
-const physics::Articulation& hand_robot() {
-  static const physics::Articulation robot =
-      robots::load_urdf(robots::asset_dir() / "robots/shadow_hand/shadow_hand.urdf");
+
+}  // namespace
+
+const physics::Articulation& mounted_hand() {
+  static const physics::Articulation robot = [] {
+    physics::Articulation a = robots::load_urdf(robots::asset_dir() / "robots/shadow_hand/shadow_hand.urdf");
+    a.name = "robot0";
+    a.base_pose = mount_pose();
+    return a;
+  }();
   return robot;
 }
+
+namespace {
 
 int joint_index(const char* name) {
   for (int i = 0; i < HandEnv::kJoints; ++i)
@@ -94,9 +103,7 @@ physics::Scene HandEnv::hand_scene(double floor_z) const {
   // PGS holds the tests' grasps and couplings with 10, at two thirds of the cost of 20.
   scene.solver_iterations = 10;
 
-  physics::Articulation robot = hand_robot();
-  robot.name = "robot0";
-  robot.base_pose = mount_pose();
+  physics::Articulation robot = mounted_hand();
   // The reference's distal capsules have condim 4: torsional friction at the fingertips.
   for (const char* distal : {"ffdistal", "mfdistal", "rfdistal", "lfdistal", "thdistal"})
     for (physics::Shape& shape : robot.links[robot.require_link(distal)].collision) shape.material.contact_dims = 4;

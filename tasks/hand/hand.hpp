@@ -17,6 +17,9 @@ namespace goalbench::tasks::hand {
 // four coupled middle joints), the reference's relative_control.
 enum class Control { Absolute, Relative };
 
+// The hand as every hand task places it: the project's URDF at the reference mount pose.
+const physics::Articulation& mounted_hand();
+
 // The hand, its 20 position servos and its coupled distal joints, shared by every hand task.
 class HandEnv : public Env {
  public:

@@ -3,6 +3,7 @@
 #include "../fetch/fetch.hpp"
 #include "../fetch/fetch_expert.hpp"
 #include "../hand/hand.hpp"
+#include "../hand/hand_expert.hpp"
 #include "../maze/maze.hpp"
 #include "../panda/panda.hpp"
 
@@ -56,6 +57,7 @@ std::unique_ptr<Env> make_env(const std::string& id, const EnvOptions& options) 
 std::unique_ptr<Policy> make_scripted_policy(const std::string& id) {
   if (auto expert = fetch::make_fetch_expert(id)) return expert;
   if (auto expert = maze::make_maze_expert(id)) return expert;
+  if (auto expert = hand::make_hand_expert(id)) return expert;
   if (auto expert = panda::make_panda_expert(id)) return expert;
   unknown(id);
 }

@@ -2,6 +2,7 @@
 // tendons, the reset's settling, the goal distributions, and whether the hand holds and turns things.
 #include "../../tasks/hand/hand.hpp"
 #include "goalbench/tasks/registry.hpp"
+#include "expert_rate.hpp"
 
 #include <gtest/gtest.h>
 
@@ -297,6 +298,47 @@ double held_fraction(const std::string& id, int episodes, const std::string& bac
 TEST(HandPhysics, TheBlockTheEggAndThePenStayInTheHandWithZeroAction) {
   for (const char* id : {"HandManipulateBlock-v0", "HandManipulateEgg-v0", "HandManipulatePen-v0"})
     EXPECT_GE(held_fraction(id, 100), 0.9) << id;
+}
+
+TEST(HandExperts, TheReachExpertBringsTheTipsToTheGoal) {
+  // Inverse kinematics with an integral term on the servo targets: 13 of 20 on Bullet.
+  EXPECT_GE(tasks::testing::expert_success_rate("HandReach-v0", 20), 0.5);
+}
+
+// The block's turn about the world's vertical axis from `from` to `to`, in (-pi, pi].
+double turn_about_z(const Eigen::Vector4d& from, const Eigen::Vector4d& to) {
+  const Quat r = Quat(to[0], to[1], to[2], to[3]) * Quat(from[0], from[1], from[2], from[3]).conjugate();
+  return std::remainder(2 * std::atan2(r.z(), r.w()), 2 * M_PI);
+}
+
+// The proof that the fingers can manipulate: the scripted gait, asked for a goal half a
+// turn away, turns the block about z by 45 degrees or more in most seeded episodes and keeps it.
+TEST(HandExperts, TheFingerGaitTurnsTheBlockAboutZByMoreThan45Degrees) {
+  auto env = manipulate("HandManipulateBlockRotateZ-v0");
+  auto gait = make_scripted_policy(env->spec().id);
+  int turned = 0;
+  for (int seed = 0; seed < 10; ++seed) {
+    for (const double direction : {-1.0, 1.0}) {
+      Observation o = env->reset(seed);
+      gait->reset(seed);
+      double total = 0;
+      bool held = true;
+      for (int t = 0; t < env->spec().max_episode_steps && held; ++t) {
+        // The goal stays 170 degrees ahead, so that the gait keeps turning one way.
+        const Quat ahead = about(direction * 170 * M_PI / 180, Vec3::UnitZ()) *
+                           Quat(o.achieved_goal[3], o.achieved_goal[4], o.achieved_goal[5], o.achieved_goal[6]);
+        env->set_goal(pose_goal(o.achieved_goal.head<3>(), ahead));
+        const Eigen::Vector4d before = env->object_quaternion();
+        o = env->step(gait->act(env->observe())).observation;
+        total += turn_about_z(before, env->object_quaternion());
+        held = o.achieved_goal[2] > 0.04;
+      }
+      std::cout << "seed " << seed << " direction " << direction << ": turned " << total * 180 / M_PI << " degrees"
+                << (held ? "" : ", dropped") << "\n";
+      turned += held && direction * total >= M_PI / 4;
+    }
+  }
+  EXPECT_GE(turned, 10) << "of 20 episodes turned the block by 45 degrees or more";
 }
 
 }  // namespace
