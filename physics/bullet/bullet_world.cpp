@@ -63,15 +63,18 @@ Vec3 eig(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
 Quat eig(const btQuaternion& q) { return Quat(q.w(), q.x(), q.y(), q.z()); }
 Pose eig(const btTransform& t) { return {eig(t.getOrigin()), eig(t.getRotation())}; }
 
-// MuJoCo combines the frictions of two geoms by taking the larger one.
+bool frictionless_pair(const btCollisionObject* a, const btCollisionObject* b);
+
+// MuJoCo combines the frictions of two geoms by taking the larger one; an explicit frictionless
+// pair (condim 1) has none.
 btScalar larger_friction(const btCollisionObject* a, const btCollisionObject* b) {
-  return std::max(a->getFriction(), b->getFriction());
+  return frictionless_pair(a, b) ? 0 : std::max(a->getFriction(), b->getFriction());
 }
 btScalar larger_rolling(const btCollisionObject* a, const btCollisionObject* b) {
-  return std::max(a->getRollingFriction(), b->getRollingFriction());
+  return frictionless_pair(a, b) ? 0 : std::max(a->getRollingFriction(), b->getRollingFriction());
 }
 btScalar larger_spinning(const btCollisionObject* a, const btCollisionObject* b) {
-  return std::max(a->getSpinningFriction(), b->getSpinningFriction());
+  return frictionless_pair(a, b) ? 0 : std::max(a->getSpinningFriction(), b->getSpinningFriction());
 }
 
 // Revolute joints whose armature is large enough to carry their damping and dry friction
@@ -188,6 +191,9 @@ struct BodyData {
   Pose principal;  // Bullet's centre-of-mass frame in the body frame
 };
 
+class PairFilter;
+class PairDispatcher;
+
 class BulletWorld final : public World {
  public:
   explicit BulletWorld(const Scene& scene);
@@ -228,11 +234,11 @@ class BulletWorld final : public World {
 
   Scene scene_;
   std::unique_ptr<btDefaultCollisionConfiguration> configuration_;
-  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<PairDispatcher> dispatcher_;
   std::unique_ptr<btSimpleBroadphase> broadphase_;
   std::unique_ptr<btMultiBodyConstraintSolver> solver_;
   std::unique_ptr<btMultiBodyDynamicsWorld> world_;
-  std::unique_ptr<btOverlapFilterCallback> filter_;
+  std::unique_ptr<PairFilter> filter_;
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<ArticulationData> articulations_;
   std::vector<BodyData> bodies_;
@@ -257,10 +263,16 @@ class BulletWorld final : public World {
   mutable std::vector<btVector3> scratch_omega_, scratch_vel_;
 };
 
-// Pairs the description excludes, and static-with-static, never reach the narrow phase.
-class ExclusionFilter : public btOverlapFilterCallback {
+// Pairs the description excludes, and static-with-static, never reach the narrow phase; links of
+// one multibody meet only where the description pairs them or the multibody self-collides.
+class PairFilter : public btOverlapFilterCallback {
  public:
-  explicit ExclusionFilter(std::vector<std::pair<FrameRef, FrameRef>> excluded) : excluded_(std::move(excluded)) {}
+  struct Pair {
+    FrameRef a, b;
+    bool frictionless = false;
+  };
+  PairFilter(std::vector<Pair> excluded, std::vector<Pair> included)
+      : excluded_(std::move(excluded)), included_(std::move(included)) {}
 
   bool needBroadphaseCollision(btBroadphaseProxy* p0, btBroadphaseProxy* p1) const override {
     if (!(p0->m_collisionFilterGroup & p1->m_collisionFilterMask) ||
@@ -269,13 +281,19 @@ class ExclusionFilter : public btOverlapFilterCallback {
     const auto* a = static_cast<const btCollisionObject*>(p0->m_clientObject);
     const auto* b = static_cast<const btCollisionObject*>(p1->m_clientObject);
     const FrameRef fa = decode(a), fb = decode(b);
-    for (const auto& [x, y] : excluded_)
-      if ((x == fa && y == fb) || (x == fb && y == fa)) return false;
-    // Links of one multibody: btMultiBodyLinkCollider decides (self-collision, parent/child).
+    if (find(excluded_, fa, fb)) return false;
     if (const auto* la = btMultiBodyLinkCollider::upcast(a))
       if (const auto* lb = btMultiBodyLinkCollider::upcast(b))
-        if (la->m_multiBody == lb->m_multiBody) return la->checkCollideWithOverride(b);
+        if (la->m_multiBody == lb->m_multiBody) return find(included_, fa, fb) || la->checkCollideWithOverride(b);
     return true;
+  }
+
+  bool paired(const btCollisionObject* a, const btCollisionObject* b) const {
+    return find(included_, decode(a), decode(b)) != nullptr;
+  }
+  bool frictionless(const btCollisionObject* a, const btCollisionObject* b) const {
+    const Pair* p = find(included_, decode(a), decode(b));
+    return p != nullptr && p->frictionless;
   }
 
   // Every collider carries its FrameRef: user index = kind * 2^20 + owner, user index 2 = link.
@@ -286,8 +304,35 @@ class ExclusionFilter : public btOverlapFilterCallback {
   }
 
  private:
-  std::vector<std::pair<FrameRef, FrameRef>> excluded_;
+  static const Pair* find(const std::vector<Pair>& pairs, const FrameRef& x, const FrameRef& y) {
+    for (const Pair& p : pairs)
+      if ((p.a == x && p.b == y) || (p.a == y && p.b == x)) return &p;
+    return nullptr;
+  }
+  std::vector<Pair> excluded_, included_;
 };
+
+// Bullet's dispatcher asks each multibody link whether it collides with another link of its own
+// multibody (only with self-collision on); a described pair collides regardless.
+class PairDispatcher final : public btCollisionDispatcher {
+ public:
+  using btCollisionDispatcher::btCollisionDispatcher;
+  bool needsCollision(const btCollisionObject* a, const btCollisionObject* b) override {
+    if (const auto* la = btMultiBodyLinkCollider::upcast(a))
+      if (const auto* lb = btMultiBodyLinkCollider::upcast(b))
+        if (la->m_multiBody == lb->m_multiBody) {
+          const auto* filter = static_cast<const PairFilter*>(a->getUserPointer());
+          if (filter != nullptr && filter->paired(a, b)) return true;
+        }
+    return btCollisionDispatcher::needsCollision(a, b);
+  }
+};
+
+// Every collider's user pointer is its world's filter.
+bool frictionless_pair(const btCollisionObject* a, const btCollisionObject* b) {
+  const auto* filter = static_cast<const PairFilter*>(a->getUserPointer());
+  return filter != nullptr && filter->frictionless(a, b);
+}
 
 BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
   gCalculateCombinedFrictionCallback = &larger_friction;
@@ -295,7 +340,7 @@ BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
   gCalculateCombinedSpinningFrictionCallback = &larger_spinning;
 
   configuration_ = std::make_unique<btDefaultCollisionConfiguration>();
-  dispatcher_ = std::make_unique<btCollisionDispatcher>(configuration_.get());
+  dispatcher_ = std::make_unique<PairDispatcher>(configuration_.get());
   broadphase_ = std::make_unique<btSimpleBroadphase>();
   solver_ = std::make_unique<btMultiBodyConstraintSolver>();
   world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
@@ -320,14 +365,22 @@ BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
   for (std::size_t i = 0; i < scene_.articulations.size(); ++i) build_articulation(static_cast<int>(i));
   for (std::size_t i = 0; i < scene_.bodies.size(); ++i) build_body(static_cast<int>(i));
 
-  std::vector<std::pair<FrameRef, FrameRef>> excluded;
-  auto owner_ref = [&](const FrameRef& f) {
+  // A link's collisions are its moving owner's collider's, which carries the owner's FrameRef.
+  auto collider_ref = [&](const FrameRef& f) {
     if (f.kind == FrameRef::Kind::Body) return f;
-    return FrameRef::of_link(f.owner, bullet_link(f.owner, f.link, "contact exclusion"));
+    const int owner = bullet_link(f.owner, f.link, "contact pair");
+    return FrameRef::of_link(f.owner, owner < 0 ? 0 : articulations_[f.owner].moving[owner]);
   };
-  for (const ContactExclusion& e : scene_.contact_exclusions) excluded.emplace_back(owner_ref(e.a), owner_ref(e.b));
-  filter_ = std::make_unique<ExclusionFilter>(std::move(excluded));
+  std::vector<PairFilter::Pair> excluded, included;
+  for (const ContactExclusion& e : scene_.contact_exclusions) excluded.push_back({collider_ref(e.a), collider_ref(e.b)});
+  for (const CollisionPair& p : scene_.collision_pairs)
+    included.push_back({collider_ref(FrameRef::of_link(p.articulation, p.link_a)),
+                        collider_ref(FrameRef::of_link(p.articulation, p.link_b)), p.frictionless});
+  filter_ = std::make_unique<PairFilter>(std::move(excluded), std::move(included));
   world_->getPairCache()->setOverlapFilterCallback(filter_.get());
+  for (auto& a : articulations_)
+    for (auto& c : a.colliders) c->setUserPointer(filter_.get());
+  for (auto& b : bodies_) b.body->setUserPointer(filter_.get());
 
   controls_.assign(scene_.servos.size(), 0.0);
   for (const TargetWeld& w : scene_.welds) {
@@ -729,7 +782,7 @@ std::vector<Contact> BulletWorld::contacts() const {
     for (int p = 0; p < manifold->getNumContacts(); ++p) {
       const btManifoldPoint& pt = manifold->getContactPoint(p);
       if (pt.getDistance() > kMargin) continue;
-      out.push_back({ExclusionFilter::decode(manifold->getBody0()), ExclusionFilter::decode(manifold->getBody1()), eig(pt.getPositionWorldOnB()),
+      out.push_back({PairFilter::decode(manifold->getBody0()), PairFilter::decode(manifold->getBody1()), eig(pt.getPositionWorldOnB()),
                      eig(pt.m_normalWorldOnB), pt.getDistance(), pt.getAppliedImpulse()});
     }
   }

@@ -302,6 +302,35 @@ CompiledMjcf Writer::run() {
       for (const std::string& b : bodies_of(e.b))
         if (a != b) contact << "    <exclude" << attr("body1", escape(a)) << attr("body2", escape(b)) << "/>\n";
 
+  // Explicit pairs bypass contype/conaffinity, so they collide within an articulation.
+  for (const CollisionPair& p : s.collision_pairs) {
+    const FrameRef a = FrameRef::of_link(p.articulation, p.link_a), b = FrameRef::of_link(p.articulation, p.link_b);
+    const auto& links = s.articulations[p.articulation].links;
+    Material m;  // the pair's contact: the larger of the two links' values, as MuJoCo combines
+    m.sliding_friction = m.torsional_friction = m.rolling_friction = 0;
+    m.contact_dims = 1;
+    for (const Link* l : {&links[p.link_a], &links[p.link_b]})
+      for (const Shape& shape : l->collision) {
+        m.sliding_friction = std::max(m.sliding_friction, shape.material.sliding_friction);
+        m.torsional_friction = std::max(m.torsional_friction, shape.material.torsional_friction);
+        m.rolling_friction = std::max(m.rolling_friction, shape.material.rolling_friction);
+        m.contact_dims = std::max(m.contact_dims, shape.material.contact_dims);
+      }
+    if (p.frictionless) m.contact_dims = 1;
+    for (const auto& [name_a, owner_a] : result_.geoms) {
+      if (!(owner_a == a)) continue;
+      for (const auto& [name_b, owner_b] : result_.geoms) {
+        if (!(owner_b == b)) continue;
+        contact << "    <pair" << attr("geom1", escape(name_a)) << attr("geom2", escape(name_b))
+                << attr("condim", std::to_string(m.contact_dims))
+                << attr("friction", nums({m.sliding_friction, m.sliding_friction, m.torsional_friction,
+                                          m.rolling_friction, m.rolling_friction}))
+                << attr("solref", "0.02 1") << attr("solimp", nums({s.contact_impedance, s.contact_impedance, 0.001}))
+                << "/>\n";
+      }
+    }
+  }
+
   std::ostringstream actuators;
   for (std::size_t i = 0; i < s.servos.size(); ++i) {
     const PositionServo& servo = s.servos[i];
@@ -337,7 +366,7 @@ CompiledMjcf Writer::run() {
   // No <size>: 2.2.2's fixed buffers of 100 contacts and 500 constraint rows, as the reference models
   // use (mjData's stack grows with njmax squared: 4000 rows would cost 640 MB and 70 ms per world).
   xml << "  <worldbody>\n" << planes.str() << world.str() << "  </worldbody>\n";
-  if (!s.contact_exclusions.empty()) xml << "  <contact>\n" << contact.str() << "  </contact>\n";
+  if (!contact.str().empty()) xml << "  <contact>\n" << contact.str() << "  </contact>\n";
   if (!s.welds.empty()) xml << "  <equality>\n" << equality.str() << "  </equality>\n";
   if (!s.tendons.empty()) xml << "  <tendon>\n" << tendons.str() << "  </tendon>\n";
   if (!s.servos.empty()) xml << "  <actuator>\n" << actuators.str() << "  </actuator>\n";

@@ -142,6 +142,16 @@ void Scene::validate() const {
       fail(where, "no such link");
     validate_softness(w.softness, where);
   }
+  for (const CollisionPair& p : collision_pairs) {
+    const std::string where = "collision pair";
+    if (p.articulation < 0 || p.articulation >= static_cast<int>(articulations.size())) fail(where, "no such articulation");
+    const auto& links = articulations[p.articulation].links;
+    for (int link : {p.link_a, p.link_b})
+      if (link < 0 || link >= static_cast<int>(links.size())) fail(where, "no such link");
+    const std::string named = where + " '" + links[p.link_a].name + "'-'" + links[p.link_b].name + "'";
+    if (p.link_a == p.link_b) fail(named, "pairs a link with itself");
+    if (links[p.link_a].collision.empty() || links[p.link_b].collision.empty()) fail(named, "a link has no collision shape");
+  }
   for (const FixedTendon& t : tendons) {
     const std::string where = "tendon '" + t.name + "'";
     if (t.terms.empty()) fail(where, "has no joints");

@@ -428,6 +428,59 @@ TEST_P(Physics, FixedTendonCouplesAnUndrivenJointWithinItsRange) {
   EXPECT_GT(std::abs(free_world->joint_position(0, 1) - free_world->joint_position(0, 2)), 0.1);
 }
 
+// A block on two slides of one articulation (x, then y), pressed by 10 N along -x against the
+// fixed root's box and pulled by 2 N along y, for 0.5 s without gravity. Returns (x, y).
+std::pair<double, double> pressed_block(const std::string& backend, std::optional<bool> pair_frictionless) {
+  Scene s;
+  s.gravity = Vec3::Zero();
+  Articulation a;
+  a.name = "jig";
+  a.links.push_back(root_link());
+  a.links[0].collision.push_back(box(Vec3(0.05, 0.5, 0.05)));
+  for (int i = 1; i <= 2; ++i) {
+    Link l;
+    l.name = i == 1 ? "carriage" : "block";
+    l.parent = i - 1;
+    l.joint.name = i == 1 ? "x" : "y";
+    l.joint.type = JointType::Prismatic;
+    l.joint.axis = i == 1 ? Vec3::UnitX() : Vec3::UnitY();
+    if (i == 1) l.joint.origin.position = Vec3(0.2, 0, 0);
+    l.inertial = solid_box(1.0, Vec3::Constant(0.05));
+    if (i == 2) l.collision.push_back(box(Vec3::Constant(0.05)));
+    a.links.push_back(l);
+  }
+  s.articulations.push_back(a);
+  for (int i = 1; i <= 2; ++i) {
+    PositionServo servo;
+    servo.name = a.links[i].joint.name;
+    servo.link = i;
+    servo.kp = 1e4;
+    const double force = i == 1 ? 10.0 : 2.0;
+    servo.force_range = std::array<double, 2>{-force, force};
+    s.servos.push_back(servo);
+  }
+  if (pair_frictionless) s.collision_pairs.push_back({0, 0, 2, *pair_frictionless});
+  auto world = make_world(s, backend);
+  world->set_servo_control(0, -1.0);
+  world->set_servo_control(1, 1.0);
+  world->step(250);
+  return {world->joint_position(0, 1), world->joint_position(0, 2)};
+}
+
+TEST_P(Physics, CollisionPairsMakeLinksOfOneArticulationCollide) {
+  // Unpaired, the block passes through the root (10 N on 2 kg for 0.5 s: 0.625 m).
+  EXPECT_LT(pressed_block(GetParam(), std::nullopt).first, -0.3);
+  // Paired: it stops at the root's face (x = -0.1), and friction (1 x 10 N) holds it against 2 N
+  // (MuJoCo's soft friction lets it creep a few cm).
+  const auto [x, y] = pressed_block(GetParam(), false);
+  EXPECT_NEAR(x, -0.1, 2e-3);
+  EXPECT_LT(std::abs(y), 0.05);
+  // Frictionless (MuJoCo's condim 1): 2 N on 1 kg for 0.5 s slides it 0.25 m.
+  const auto [fx, fy] = pressed_block(GetParam(), true);
+  EXPECT_NEAR(fx, -0.1, 2e-3);
+  EXPECT_NEAR(fy, 0.25, 0.03);
+}
+
 TEST_P(Physics, BadScenesAreRefusedWithTheElementNamed) {
   Scene s = drop_scene();
   s.bodies[1].inertial.mass = -1;
@@ -444,6 +497,14 @@ TEST_P(Physics, BadScenesAreRefusedWithTheElementNamed) {
     FAIL() << "accepted a tendon range with lower > upper";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("tendon 'loose'"), std::string::npos) << e.what();
+  }
+  Scene pair = drop_scene();
+  pair.collision_pairs.push_back({0, 2, 2, false});
+  try {
+    make_world(pair, GetParam());
+    FAIL() << "accepted a link paired with itself";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("collision pair 'slider'-'slider'"), std::string::npos) << e.what();
   }
   Scene t = drop_scene();
   t.articulations[0].links[2].parent = 5;

@@ -188,6 +188,14 @@ struct FixedTendon {
   Softness softness;
 };
 
+// Two links of one articulation that collide although its links otherwise do not (MuJoCo's
+// explicit <pair>, as the Shadow hand's finger-thumb pairs); frictionless is MuJoCo's condim 1.
+struct CollisionPair {
+  int articulation = 0;
+  int link_a = 0, link_b = 0;
+  bool frictionless = false;
+};
+
 struct ContactExclusion {
   FrameRef a, b;
 };
@@ -217,6 +225,7 @@ struct Scene {
   std::vector<TargetWeld> welds;
   std::vector<FixedTendon> tendons;
   std::vector<ContactExclusion> contact_exclusions;
+  std::vector<CollisionPair> collision_pairs;
   std::vector<Camera> cameras;  // views for renderers; the first is the task's default view
 
   int body_index(const std::string& name) const;         // -1 if absent
