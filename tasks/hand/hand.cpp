@@ -130,6 +130,16 @@ physics::Scene HandEnv::hand_scene(double floor_z) const {
     scene.tendons.push_back(tendon);
   }
 
+  // The reference's explicit contact pairs (shared.xml, condim 1): fingers against the thumb and
+  // their neighbours; otherwise the hand does not collide with itself.
+  static constexpr std::array<std::pair<const char*, const char*>, 18> kPairs = {{
+      {"ffdistal", "thdistal"}, {"ffmiddle", "thdistal"}, {"ffproximal", "thdistal"}, {"mfproximal", "thdistal"},
+      {"mfdistal", "thdistal"}, {"rfdistal", "thdistal"}, {"lfdistal", "thdistal"}, {"palm", "thdistal"},
+      {"mfdistal", "ffdistal"}, {"rfdistal", "mfdistal"}, {"lfdistal", "rfdistal"}, {"mfproximal", "ffproximal"},
+      {"rfproximal", "mfproximal"}, {"lfproximal", "rfproximal"}, {"lfdistal", "mfdistal"}, {"lfdistal", "rfmiddle"},
+      {"lfmiddle", "rfdistal"}, {"lfmiddle", "rfmiddle"}}};
+  for (const auto& [a, b] : kPairs) scene.collision_pairs.push_back({0, robot.require_link(a), robot.require_link(b), true});
+
   Body floor;
   floor.name = "floor0";
   floor.is_static = true;
