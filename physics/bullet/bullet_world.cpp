@@ -268,7 +268,8 @@ class BulletWorld final : public World {
 class PairFilter : public btOverlapFilterCallback {
  public:
   struct Pair {
-    FrameRef a, b;
+    const btCollisionObject* a;
+    const btCollisionObject* b;
     bool frictionless = false;
   };
   PairFilter(std::vector<Pair> excluded, std::vector<Pair> included)
@@ -280,19 +281,16 @@ class PairFilter : public btOverlapFilterCallback {
       return false;
     const auto* a = static_cast<const btCollisionObject*>(p0->m_clientObject);
     const auto* b = static_cast<const btCollisionObject*>(p1->m_clientObject);
-    const FrameRef fa = decode(a), fb = decode(b);
-    if (find(excluded_, fa, fb)) return false;
+    if (find(excluded_, a, b)) return false;
     if (const auto* la = btMultiBodyLinkCollider::upcast(a))
       if (const auto* lb = btMultiBodyLinkCollider::upcast(b))
-        if (la->m_multiBody == lb->m_multiBody) return find(included_, fa, fb) || la->checkCollideWithOverride(b);
+        if (la->m_multiBody == lb->m_multiBody) return find(included_, a, b) || la->checkCollideWithOverride(b);
     return true;
   }
 
-  bool paired(const btCollisionObject* a, const btCollisionObject* b) const {
-    return find(included_, decode(a), decode(b)) != nullptr;
-  }
+  bool paired(const btCollisionObject* a, const btCollisionObject* b) const { return find(included_, a, b) != nullptr; }
   bool frictionless(const btCollisionObject* a, const btCollisionObject* b) const {
-    const Pair* p = find(included_, decode(a), decode(b));
+    const Pair* p = find(included_, a, b);
     return p != nullptr && p->frictionless;
   }
 
@@ -304,7 +302,7 @@ class PairFilter : public btOverlapFilterCallback {
   }
 
  private:
-  static const Pair* find(const std::vector<Pair>& pairs, const FrameRef& x, const FrameRef& y) {
+  static const Pair* find(const std::vector<Pair>& pairs, const btCollisionObject* x, const btCollisionObject* y) {
     for (const Pair& p : pairs)
       if ((p.a == x && p.b == y) || (p.a == y && p.b == x)) return &p;
     return nullptr;
@@ -365,17 +363,20 @@ BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
   for (std::size_t i = 0; i < scene_.articulations.size(); ++i) build_articulation(static_cast<int>(i));
   for (std::size_t i = 0; i < scene_.bodies.size(); ++i) build_body(static_cast<int>(i));
 
-  // A link's collisions are its moving owner's collider's, which carries the owner's FrameRef.
-  auto collider_ref = [&](const FrameRef& f) {
-    if (f.kind == FrameRef::Kind::Body) return f;
+  // A link's collisions are its moving owner's collider's; a link or body without shapes has none.
+  auto collider_of = [&](const FrameRef& f) -> const btCollisionObject* {
+    if (f.kind == FrameRef::Kind::Body) return bodies_.at(f.owner).body.get();
     const int owner = bullet_link(f.owner, f.link, "contact pair");
-    return FrameRef::of_link(f.owner, owner < 0 ? 0 : articulations_[f.owner].moving[owner]);
+    const FrameRef carrier = FrameRef::of_link(f.owner, owner < 0 ? 0 : articulations_[f.owner].moving[owner]);
+    for (const auto& c : articulations_[f.owner].colliders)
+      if (PairFilter::decode(c.get()) == carrier) return c.get();
+    return nullptr;
   };
   std::vector<PairFilter::Pair> excluded, included;
-  for (const ContactExclusion& e : scene_.contact_exclusions) excluded.push_back({collider_ref(e.a), collider_ref(e.b)});
+  for (const ContactExclusion& e : scene_.contact_exclusions) excluded.push_back({collider_of(e.a), collider_of(e.b)});
   for (const CollisionPair& p : scene_.collision_pairs)
-    included.push_back({collider_ref(FrameRef::of_link(p.articulation, p.link_a)),
-                        collider_ref(FrameRef::of_link(p.articulation, p.link_b)), p.frictionless});
+    included.push_back({collider_of(FrameRef::of_link(p.articulation, p.link_a)),
+                        collider_of(FrameRef::of_link(p.articulation, p.link_b)), p.frictionless});
   filter_ = std::make_unique<PairFilter>(std::move(excluded), std::move(included));
   world_->getPairCache()->setOverlapFilterCallback(filter_.get());
   for (auto& a : articulations_)
