@@ -4,7 +4,8 @@
 # physics` and the parity tests. MuJoCo stays private; the public header only needs Eigen.
 add_library(goalbench_reference
   reference/fetch_reference.cpp
-  reference/hand_reference.cpp)
+  reference/hand_reference.cpp
+  reference/mujoco_model.cpp)
 target_include_directories(goalbench_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(goalbench_reference SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
 target_link_libraries(goalbench_reference

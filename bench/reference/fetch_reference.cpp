@@ -1,10 +1,11 @@
 #include "goalbench/reference/fetch_reference.hpp"
 
+#include "mujoco_model.hpp"
+
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <initializer_list>
@@ -12,7 +13,6 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
-#include <system_error>
 #include <utility>
 
 namespace goalbench::reference {
@@ -88,23 +88,6 @@ const std::vector<FetchTaskParams>& task_table() {
   return table;
 }
 
-struct ModelDeleter {
-  void operator()(mjModel* m) const noexcept { mj_deleteModel(m); }
-};
-struct DataDeleter {
-  void operator()(mjData* d) const noexcept { mj_deleteData(d); }
-};
-using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
-using DataPtr = std::unique_ptr<mjData, DataDeleter>;
-
-// Everything of mjData that the next steps depend on (mj_step reads qpos, qvel, act, ctrl,
-// mocap, applied forces and, for the solver's warm start, qacc_warmstart).
-struct SavedState {
-  double time = 0.0;
-  std::vector<mjtNum> qpos, qvel, act, ctrl, mocap_pos, mocap_quat, qacc_warmstart, qfrc_applied,
-      xfrc_applied;
-};
-
 // Appends v to obs at *at. (Eigen's comma initialiser of fixed 3-vectors into a VectorXd trips a
 // false -Warray-bounds in GCC 12 with AVX-512.)
 template <class V>
@@ -112,40 +95,22 @@ void put(Eigen::VectorXd& obs, int& at, const V& v) {
   for (Eigen::Index i = 0; i < v.size(); ++i) obs[at++] = v[i];
 }
 
-template <class T>
-void copy_out(std::vector<mjtNum>& dst, const T* src, int n) {
-  dst.assign(src, src + n);
-}
-void copy_in(mjtNum* dst, const std::vector<mjtNum>& src) {
-  std::copy(src.begin(), src.end(), dst);
-}
-
 }  // namespace
 
 const std::vector<std::string>& fetch_reference_tasks() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> n;
-    for (const auto& p : task_table()) n.push_back(p.name);
-    return n;
-  }();
+  static const std::vector<std::string> names = detail::task_names(task_table());
   return names;
 }
 
 const FetchTaskParams& fetch_task_params(std::string_view task) {
-  for (const auto& p : task_table())
-    if (p.name == task) return p;
-  std::ostringstream msg;
-  msg << "unknown Fetch reference task '" << task << "' (known:";
-  for (const auto& p : task_table()) msg << ' ' << p.name;
-  msg << ')';
-  throw std::invalid_argument(msg.str());
+  return detail::find_task(task_table(), task, "Fetch");
 }
 
 struct FetchReference::Impl {
   const FetchTaskParams* params = nullptr;
   std::filesystem::path model_path;
-  ModelPtr model;
-  DataPtr data;
+  detail::ModelPtr model;
+  detail::DataPtr data;
 
   // Ids and addresses looked up once.
   int grip_site = -1, object_site = -1;
@@ -161,7 +126,7 @@ struct FetchReference::Impl {
 
   Eigen::Vector3d initial_gripper_xpos = Eigen::Vector3d::Constant(kNaN);
   double height_offset = kNaN;
-  SavedState initial;
+  detail::SavedState initial;
 
   [[noreturn]] void fail(const std::string& what) const {
     throw std::runtime_error("FetchReference(" + params->name + ", '" + model_path.string() +
@@ -169,9 +134,7 @@ struct FetchReference::Impl {
   }
 
   int require_id(mjtObj type, const char* name, const char* kind) const {
-    const int id = mj_name2id(model.get(), type, name);
-    if (id < 0) fail(std::string("the model has no ") + kind + " named '" + name + "'");
-    return id;
+    return detail::require_id(model.get(), type, name, kind, [this](const std::string& what) { fail(what); });
   }
 
   void set_joint_qpos(const char* name, const double* values, int n) {
@@ -208,38 +171,8 @@ struct FetchReference::Impl {
     for (int i = 0; i < n; ++i) mj_step(model.get(), data.get());
   }
 
-  void save(SavedState& s) const {
-    const mjModel* m = model.get();
-    const mjData* d = data.get();
-    s.time = d->time;
-    copy_out(s.qpos, d->qpos, m->nq);
-    copy_out(s.qvel, d->qvel, m->nv);
-    copy_out(s.act, d->act, m->na);
-    copy_out(s.ctrl, d->ctrl, m->nu);
-    copy_out(s.mocap_pos, d->mocap_pos, 3 * m->nmocap);
-    copy_out(s.mocap_quat, d->mocap_quat, 4 * m->nmocap);
-    copy_out(s.qacc_warmstart, d->qacc_warmstart, m->nv);
-    copy_out(s.qfrc_applied, d->qfrc_applied, m->nv);
-    copy_out(s.xfrc_applied, d->xfrc_applied, 6 * m->nbody);
-  }
 
-  void restore(const SavedState& s) {
-    mjData* d = data.get();
-    d->time = s.time;
-    copy_in(d->qpos, s.qpos);
-    copy_in(d->qvel, s.qvel);
-    copy_in(d->act, s.act);
-    copy_in(d->ctrl, s.ctrl);
-    copy_in(d->mocap_pos, s.mocap_pos);
-    copy_in(d->mocap_quat, s.mocap_quat);
-    copy_in(d->qacc_warmstart, s.qacc_warmstart);
-    copy_in(d->qfrc_applied, s.qfrc_applied);
-    copy_in(d->xfrc_applied, s.xfrc_applied);
-  }
-
-  Eigen::Vector3d site_pos(int site) const {
-    return Eigen::Map<const Eigen::Vector3d>(data->site_xpos + 3 * site);
-  }
+  Eigen::Vector3d site_pos(int site) const { return detail::site_position(data.get(), site); }
 
   // mujoco-py's get_site_xvelp / get_site_xvelr: the site Jacobian times qvel.
   void site_velocity(int site, Eigen::Vector3d* linear, Eigen::Vector3d* angular) const {
@@ -257,19 +190,10 @@ FetchReference::FetchReference(const FetchReferenceConfig& config) : impl_(std::
   const FetchTaskParams& p = *s.params;
   s.model_path = config.reference_dir / p.model_file;
 
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(s.model_path, ec))
-    s.fail("model file does not exist (reference folder '" + config.reference_dir.string() + "')");
-
-  std::array<char, 1024> error{};
-  s.model.reset(mj_loadXML(s.model_path.c_str(), nullptr, error.data(), static_cast<int>(error.size())));
-  if (!s.model) {
-    std::string text = error.data();
-    while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
-    s.fail("MuJoCo could not load the model: " + (text.empty() ? std::string("(no error text)") : text));
-  }
-  s.data.reset(mj_makeData(s.model.get()));
-  if (!s.data) s.fail("mj_makeData failed");
+  detail::LoadedModel loaded =
+      detail::load_model(s.model_path, config.reference_dir, [&s](const std::string& what) { s.fail(what); });
+  s.model = std::move(loaded.model);
+  s.data = std::move(loaded.data);
   const mjModel* m = s.model.get();
 
   // Names the env uses.
@@ -326,7 +250,7 @@ FetchReference::FetchReference(const FetchReferenceConfig& config) : impl_(std::
 
   s.initial_gripper_xpos = s.site_pos(s.grip_site);
   if (p.has_object) s.height_offset = s.site_pos(s.object_site).z();
-  s.save(s.initial);
+  s.initial.save(s.model.get(), s.data.get());
   reset();
 }
 
@@ -338,7 +262,7 @@ void FetchReference::reset(const Eigen::Vector3d* object_xy_or_null) {
   Impl& s = *impl_;
   if (object_xy_or_null && !s.params->has_object)
     throw std::logic_error("FetchReference::reset: " + s.params->name + " has no object to place");
-  s.restore(s.initial);
+  s.initial.restore(s.data.get());
   if (object_xy_or_null) {
     s.data->qpos[s.object_qposadr + 0] = (*object_xy_or_null)[0];
     s.data->qpos[s.object_qposadr + 1] = (*object_xy_or_null)[1];

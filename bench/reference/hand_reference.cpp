@@ -1,17 +1,17 @@
 #include "goalbench/reference/hand_reference.hpp"
 
+#include "mujoco_model.hpp"
+
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
-#include <system_error>
 #include <utility>
 
 namespace goalbench::reference {
@@ -169,48 +169,15 @@ std::vector<Eigen::Vector4d> make_parallel_quaternions() {
   return quats;
 }
 
-// ---- MuJoCo plumbing (as fetch_reference.cpp) ---------------------------------------------------
-
-struct ModelDeleter {
-  void operator()(mjModel* m) const noexcept { mj_deleteModel(m); }
-};
-struct DataDeleter {
-  void operator()(mjData* d) const noexcept { mj_deleteData(d); }
-};
-using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
-using DataPtr = std::unique_ptr<mjData, DataDeleter>;
-
-// Everything of mjData that the next steps depend on.
-struct SavedState {
-  double time = 0.0;
-  std::vector<mjtNum> qpos, qvel, act, ctrl, qacc_warmstart, qfrc_applied, xfrc_applied;
-};
-
-template <class T>
-void copy_out(std::vector<mjtNum>& dst, const T* src, int n) {
-  dst.assign(src, src + n);
-}
-void copy_in(mjtNum* dst, const std::vector<mjtNum>& src) { std::copy(src.begin(), src.end(), dst); }
-
 }  // namespace
 
 const std::vector<std::string>& hand_reference_tasks() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> n;
-    for (const auto& p : task_table()) n.push_back(p.name);
-    return n;
-  }();
+  static const std::vector<std::string> names = detail::task_names(task_table());
   return names;
 }
 
 const HandTaskParams& hand_task_params(std::string_view task) {
-  for (const auto& p : task_table())
-    if (p.name == task) return p;
-  std::ostringstream msg;
-  msg << "unknown hand reference task '" << task << "' (known:";
-  for (const auto& p : task_table()) msg << ' ' << p.name;
-  msg << ')';
-  throw std::invalid_argument(msg.str());
+  return detail::find_task(task_table(), task, "hand");
 }
 
 const std::vector<Eigen::Vector4d>& hand_parallel_quaternions() {
@@ -221,8 +188,8 @@ const std::vector<Eigen::Vector4d>& hand_parallel_quaternions() {
 struct HandReference::Impl {
   const HandTaskParams* params = nullptr;
   std::filesystem::path model_path;
-  ModelPtr model;
-  DataPtr data;
+  detail::ModelPtr model;
+  detail::DataPtr data;
 
   // Ids and addresses looked up once.
   std::array<int, kFingertips> fingertip_sites{};
@@ -235,7 +202,7 @@ struct HandReference::Impl {
   Eigen::Matrix<double, 3, kFingertips> initial_fingertips =
       Eigen::Matrix<double, 3, kFingertips>::Constant(kNaN);
   Eigen::Vector3d initial_palm = Eigen::Vector3d::Constant(kNaN);
-  SavedState initial;
+  detail::SavedState initial;
   int last_reset_attempts = 0;
 
   [[noreturn]] void fail(const std::string& what) const {
@@ -243,9 +210,7 @@ struct HandReference::Impl {
   }
 
   int require_id(mjtObj type, const char* name, const char* kind) const {
-    const int id = mj_name2id(model.get(), type, name);
-    if (id < 0) fail(std::string("the model has no ") + kind + " named '" + name + "'");
-    return id;
+    return detail::require_id(model.get(), type, name, kind, [this](const std::string& what) { fail(what); });
   }
 
   // MuJoCo's per-warning counters, as last seen, and the total of all increments seen. (mj_step
@@ -291,32 +256,8 @@ struct HandReference::Impl {
   }
 
 
-  void save(SavedState& s) const {
-    const mjModel* m = model.get();
-    const mjData* d = data.get();
-    s.time = d->time;
-    copy_out(s.qpos, d->qpos, m->nq);
-    copy_out(s.qvel, d->qvel, m->nv);
-    copy_out(s.act, d->act, m->na);
-    copy_out(s.ctrl, d->ctrl, m->nu);
-    copy_out(s.qacc_warmstart, d->qacc_warmstart, m->nv);
-    copy_out(s.qfrc_applied, d->qfrc_applied, m->nv);
-    copy_out(s.xfrc_applied, d->xfrc_applied, 6 * m->nbody);
-  }
 
-  void restore(const SavedState& s) {
-    mjData* d = data.get();
-    d->time = s.time;
-    copy_in(d->qpos, s.qpos);
-    copy_in(d->qvel, s.qvel);
-    copy_in(d->act, s.act);
-    copy_in(d->ctrl, s.ctrl);
-    copy_in(d->qacc_warmstart, s.qacc_warmstart);
-    copy_in(d->qfrc_applied, s.qfrc_applied);
-    copy_in(d->xfrc_applied, s.xfrc_applied);
-  }
-
-  Eigen::Vector3d site_pos(int site) const { return Eigen::Map<const Eigen::Vector3d>(data->site_xpos + 3 * site); }
+  Eigen::Vector3d site_pos(int site) const { return detail::site_position(data.get(), site); }
 
   Eigen::Matrix<double, 3, kFingertips> fingertips() const {
     Eigen::Matrix<double, 3, kFingertips> f;
@@ -327,7 +268,7 @@ struct HandReference::Impl {
   // One attempt of ManipulateEnv._reset_sim; true if accepted.
   bool manipulate_reset_attempt(std::mt19937& rng, const HandResetOptions& options) {
     const HandTaskParams& p = *params;
-    restore(initial);
+    initial.restore(data.get());
     mj_forward(model.get(), data.get());
     mjtNum* object_qpos = data->qpos + object_qposadr;
     Eigen::Vector3d pos(object_qpos[0], object_qpos[1], object_qpos[2]);
@@ -386,19 +327,10 @@ HandReference::HandReference(const HandReferenceConfig& config) : impl_(std::mak
   const HandTaskParams& p = *s.params;
   s.model_path = config.reference_dir / p.model_file;
 
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(s.model_path, ec))
-    s.fail("model file does not exist (reference folder '" + config.reference_dir.string() + "')");
-
-  std::array<char, 1024> error{};
-  s.model.reset(mj_loadXML(s.model_path.c_str(), nullptr, error.data(), static_cast<int>(error.size())));
-  if (!s.model) {
-    std::string text = error.data();
-    while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
-    s.fail("MuJoCo could not load the model: " + (text.empty() ? std::string("(no error text)") : text));
-  }
-  s.data.reset(mj_makeData(s.model.get()));
-  if (!s.data) s.fail("mj_makeData failed");
+  detail::LoadedModel loaded =
+      detail::load_model(s.model_path, config.reference_dir, [&s](const std::string& what) { s.fail(what); });
+  s.model = std::move(loaded.model);
+  s.data = std::move(loaded.data);
   const mjModel* m = s.model.get();
 
   // Names the env uses.
@@ -444,7 +376,7 @@ HandReference::HandReference(const HandReferenceConfig& config) : impl_(std::mak
   mj_forward(s.model.get(), s.data.get());
   s.initial_fingertips = s.fingertips();
   s.initial_palm = Eigen::Map<const Eigen::Vector3d>(s.data->xpos + 3 * s.palm_body);
-  s.save(s.initial);
+  s.initial.save(s.model.get(), s.data.get());
 }
 
 HandReference::~HandReference() = default;
@@ -454,7 +386,7 @@ HandReference& HandReference::operator=(HandReference&&) noexcept = default;
 void HandReference::reset(std::mt19937& rng, const HandResetOptions& options) {
   Impl& s = *impl_;
   if (s.params->reach) {  // RobotEnv._reset_sim
-    s.restore(s.initial);
+    s.initial.restore(s.data.get());
     mj_forward(s.model.get(), s.data.get());
     s.last_reset_attempts = 1;
     return;
