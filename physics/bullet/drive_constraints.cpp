@@ -68,6 +68,25 @@ double StepStartRows::start_velocity(const btMultiBodySolverConstraint& row, con
   return v;
 }
 
+void StepStartRows::add_limit_rows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
+                                   const btContactSolverInfo& info, int first, double x, double x_dot0,
+                                   const std::array<double, 2>& range, const Softness& softness) {
+  const btVector3 zero(0, 0, 0);
+  for (int side = 0; side < 2; ++side) {
+    // The row coordinate s = +-(x - bound) is negative while the bound is passed.
+    const double sign = side == 0 ? 1.0 : -1.0;
+    const double s = sign * (x - range[side]);
+    if (s >= 0) continue;
+    btMultiBodySolverConstraint& row = rows.expandNonInitializing();
+    init_row(row, this, first + side, data);
+    const btScalar free_velocity = fillMultiBodyConstraint(row, data, jacobianA(first + side), nullptr, zero, zero,
+                                                           zero, zero, 0, info, 0, kUnbounded);
+    const double s_dot0 = sign * x_dot0;
+    set_soft_target(row, free_velocity, s_dot0 + info.m_timeStep * reference_acceleration(softness, s, s_dot0),
+                    softness.impedance);
+  }
+}
+
 SoftWeldConstraint::SoftWeldConstraint(btMultiBody* body, int link, const btVector3& pivot_in_link,
                                        const btQuaternion& frame_in_link, const Softness& softness)
     : StepStartRows(body, link, 6, MULTIBODY_CONSTRAINT_FIXED),
@@ -217,22 +236,9 @@ void JointDrivesConstraint::createConstraintRows(btMultiBodyConstraintArray& row
       row.m_rhsPenetration = 0;
       row.m_cfm = 0;
     }
-    if (!joint.limits) continue;
-    const double q = m_bodyA->getJointPos(joint.link);
-    for (int side = 0; side < 2; ++side) {
-      // The row coordinate s = +-(q - limit) is negative while the limit is passed.
-      const double sign = side == 0 ? 1.0 : -1.0;
-      const double s = sign * (q - (*joint.limits)[side]);
-      if (s >= 0) continue;
-      const int row_index = base_row + 1 + side;
-      btMultiBodySolverConstraint& row = rows.expandNonInitializing();
-      init_row(row, this, row_index, data);
-      const btScalar free_velocity = fillMultiBodyConstraint(row, data, jacobianA(row_index), nullptr, zero, zero,
-                                                             zero, zero, 0, info, 0, kUnbounded);
-      const double s_dot0 = sign * v0;
-      set_soft_target(row, free_velocity, s_dot0 + dt * reference_acceleration(joint.limit_softness, s, s_dot0),
-                      joint.limit_softness.impedance);
-    }
+    if (joint.limits)
+      add_limit_rows(rows, data, info, base_row + 1, m_bodyA->getJointPos(joint.link), v0, *joint.limits,
+                     joint.limit_softness);
   }
 }
 
@@ -254,8 +260,6 @@ TendonLimitsConstraint::TendonLimitsConstraint(btMultiBody* body, std::vector<Te
 
 void TendonLimitsConstraint::createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
                                                   const btContactSolverInfo& info) {
-  const btVector3 zero(0, 0, 0);
-  const btScalar dt = info.m_timeStep;
   for (std::size_t t = 0; t < tendons_.size(); ++t) {
     const Tendon& tendon = tendons_[t];
     double length = 0, length_rate0 = 0;
@@ -263,19 +267,7 @@ void TendonLimitsConstraint::createConstraintRows(btMultiBodyConstraintArray& ro
       length += coef * m_bodyA->getJointPos(link);
       length_rate0 += coef * start_qdot_[6 + m_bodyA->getLink(link).m_dofOffset];
     }
-    for (int side = 0; side < 2; ++side) {
-      const double sign = side == 0 ? 1.0 : -1.0;
-      const double s = sign * (length - tendon.range[side]);  // negative while the limit is passed
-      if (s >= 0) continue;
-      const int row_index = 2 * static_cast<int>(t) + side;
-      btMultiBodySolverConstraint& row = rows.expandNonInitializing();
-      init_row(row, this, row_index, data);
-      const btScalar free_velocity = fillMultiBodyConstraint(row, data, jacobianA(row_index), nullptr, zero, zero,
-                                                             zero, zero, 0, info, 0, kUnbounded);
-      const double s_dot0 = sign * length_rate0;
-      set_soft_target(row, free_velocity, s_dot0 + dt * reference_acceleration(tendon.softness, s, s_dot0),
-                      tendon.softness.impedance);
-    }
+    add_limit_rows(rows, data, info, 2 * static_cast<int>(t), length, length_rate0, tendon.range, tendon.softness);
   }
 }
 

@@ -35,6 +35,10 @@ class StepStartRows : public btMultiBodyConstraint {
  protected:
   // The row's velocity at the step's start, from the Jacobian filled into `row`.
   double start_velocity(const btMultiBodySolverConstraint& row, const btMultiBodyJacobianData& data) const;
+  // Soft unilateral rows keeping a coordinate x (rate x_dot0 at the step's start) inside `range`,
+  // on the side that is passed: Jacobian rows `first` (d x / d q) and `first + 1` (its negative).
+  void add_limit_rows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data, const btContactSolverInfo& info,
+                      int first, double x, double x_dot0, const std::array<double, 2>& range, const Softness& softness);
   std::vector<btScalar> start_qdot_;
 };
 

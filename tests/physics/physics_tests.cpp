@@ -339,10 +339,10 @@ TEST_P(Physics, JointLimitsHold) {
   EXPECT_GT(world->joint_position(0, 2), 0.09);
 }
 
-// A 1 kg cart held by dry friction of 1 N, pushed by a servo whose force saturates at `push`.
-double cart_travel_under_push(const std::string& backend, double push) {
-  Scene s = slider_scene(1.0);
-  s.articulations[0].links[1].joint.friction_loss = 1.0;
+// Where the scene's one joint is after 1 s with dry friction `friction` on it, pushed by a servo
+// whose force saturates at `push`.
+double travel_under_push(Scene s, const std::string& backend, double friction, double push) {
+  s.articulations[0].links[1].joint.friction_loss = friction;
   PositionServo servo;
   servo.name = "push";
   servo.link = 1;
@@ -351,39 +351,26 @@ double cart_travel_under_push(const std::string& backend, double push) {
   s.servos.push_back(servo);
   auto world = make_world(s, backend);
   world->set_servo_control(0, 10.0);
-  world->step(500);  // 1 s
+  world->step(static_cast<int>(std::lround(1.0 / s.timestep)));
   return world->joint_position(0, 1);
 }
 
 TEST_P(Physics, FrictionLossHoldsAgainstASmallerForceAndYieldsToALarger) {
-  // MuJoCo's friction loss is soft: it creeps ~0.5 mm, where without friction the cart would go 0.25 m.
-  EXPECT_LT(std::abs(cart_travel_under_push(GetParam(), 0.5)), 1e-3);
+  // A 1 kg cart, 1 N of friction. MuJoCo's friction loss is soft: it creeps ~0.5 mm, where without
+  // friction the cart would go 0.25 m.
+  EXPECT_LT(std::abs(travel_under_push(slider_scene(1.0), GetParam(), 1.0, 0.5)), 1e-3);
   // 2 N against 1 N of friction: 1 m/s^2 for 1 s travels 0.5 m.
-  EXPECT_NEAR(cart_travel_under_push(GetParam(), 2.0), 0.5, 0.01);
-}
-
-// The same on a hinge with armature (Bullet applies that friction as a bounded torque): the 1 kg
-// bob 0.5 m out, 0.05 N·m of friction, no gravity.
-double hinge_turn_under_push(const std::string& backend, double push) {
-  Scene s = pendulum_scene(0.01, 0.0);
-  s.gravity = Vec3::Zero();
-  s.articulations[0].links[1].joint.friction_loss = 0.05;
-  PositionServo servo;
-  servo.name = "push";
-  servo.link = 1;
-  servo.kp = 1e4;
-  servo.force_range = std::array<double, 2>{-push, push};
-  s.servos.push_back(servo);
-  auto world = make_world(s, backend);
-  world->set_servo_control(0, 10.0);
-  world->step(1000);  // 1 s
-  return world->joint_position(0, 1);
+  EXPECT_NEAR(travel_under_push(slider_scene(1.0), GetParam(), 1.0, 2.0), 0.5, 0.01);
 }
 
 TEST_P(Physics, FrictionLossOnAHingeWithArmatureHoldsAndYieldsAlike) {
-  EXPECT_LT(std::abs(hinge_turn_under_push(GetParam(), 0.025)), 1e-3);
+  // The same on a hinge with armature (Bullet applies that friction as a bounded torque): the 1 kg
+  // bob 0.5 m out, 0.05 N·m of friction, no gravity.
+  Scene hinge = pendulum_scene(0.01, 0.0);
+  hinge.gravity = Vec3::Zero();
+  EXPECT_LT(std::abs(travel_under_push(hinge, GetParam(), 0.05, 0.025)), 1e-3);
   // 0.05 N·m net on 0.25 + 1e-4 + 0.01 kg m^2 for 1 s: 0.0961 rad.
-  EXPECT_NEAR(hinge_turn_under_push(GetParam(), 0.1), 0.0961, 0.003);
+  EXPECT_NEAR(travel_under_push(hinge, GetParam(), 0.05, 0.1), 0.0961, 0.003);
 }
 
 TEST_P(Physics, FixedTendonCouplesAnUndrivenJointWithinItsRange) {
