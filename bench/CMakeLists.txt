@@ -8,9 +8,10 @@ add_library(goalbench_reference
   reference/mujoco_model.cpp)
 target_include_directories(goalbench_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(goalbench_reference SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
+# The tasks' rotations.hpp: gym's rotations.py, which the references and our tasks both port.
 target_link_libraries(goalbench_reference
   PUBLIC Eigen3::Eigen
-  PRIVATE ${MUJOCO_LIBRARY})
+  PRIVATE goalbench_tasks ${MUJOCO_LIBRARY})
 target_compile_features(goalbench_reference PUBLIC cxx_std_20)
 # Default location of the reference-assets folder, for the apps (FetchReferenceConfig::reference_dir).
 target_compile_definitions(goalbench_reference

@@ -1,5 +1,6 @@
 #include "goalbench/reference/hand_reference.hpp"
 
+#include "goalbench/tasks/rotations.hpp"
 #include "mujoco_model.hpp"
 
 #include <mujoco/mujoco.h>
@@ -93,79 +94,13 @@ const std::vector<HandTaskParams>& task_table() {
 
 // ---- gym rotations.py, the parts the reset uses (quaternions are (w, x, y, z)) ----------------
 
-// rotations.quat_mul.
-Eigen::Vector4d quat_mul(const Eigen::Vector4d& q0, const Eigen::Vector4d& q1) {
-  const double w0 = q0[0], x0 = q0[1], y0 = q0[2], z0 = q0[3];
-  const double w1 = q1[0], x1 = q1[1], y1 = q1[2], z1 = q1[3];
-  return {w0 * w1 - x0 * x1 - y0 * y1 - z0 * z1, w0 * x1 + x0 * w1 + y0 * z1 - z0 * y1,
-          w0 * y1 + y0 * w1 + z0 * x1 - x0 * z1, w0 * z1 + z0 * w1 + x0 * y1 - y0 * x1};
-}
+using tasks::quat_from_angle_and_axis;
+using tasks::quat_mul;
 
-// manipulate.quat_from_angle_and_axis.
-Eigen::Vector4d quat_from_angle_and_axis(double angle, Eigen::Vector3d axis) {
-  axis /= axis.norm();
-  Eigen::Vector4d q(std::cos(angle / 2.0), 0.0, 0.0, 0.0);
-  q.tail<3>() = std::sin(angle / 2.0) * axis;
-  return q / q.norm();
-}
-
-// rotations.euler2mat (rotating 'xyz').
-Eigen::Matrix3d euler2mat(const Eigen::Vector3d& e) {
-  const double ai = -e[2], aj = -e[1], ak = -e[0];
-  const double si = std::sin(ai), sj = std::sin(aj), sk = std::sin(ak);
-  const double ci = std::cos(ai), cj = std::cos(aj), ck = std::cos(ak);
-  const double cc = ci * ck, cs = ci * sk, sc = si * ck, ss = si * sk;
-  Eigen::Matrix3d m;
-  m(2, 2) = cj * ck;
-  m(2, 1) = sj * sc - cs;
-  m(2, 0) = sj * cc + ss;
-  m(1, 2) = cj * sk;
-  m(1, 1) = sj * ss + cc;
-  m(1, 0) = sj * cs - sc;
-  m(0, 2) = -sj;
-  m(0, 1) = cj * si;
-  m(0, 0) = cj * ci;
-  return m;
-}
-
-// rotations.mat2euler.
-Eigen::Vector3d mat2euler(const Eigen::Matrix3d& m) {
-  const double eps4 = std::numeric_limits<double>::epsilon() * 4.0;
-  const double cy = std::sqrt(m(2, 2) * m(2, 2) + m(1, 2) * m(1, 2));
-  if (cy > eps4)
-    return {-std::atan2(m(1, 2), m(2, 2)), -std::atan2(-m(0, 2), cy), -std::atan2(m(0, 1), m(0, 0))};
-  return {0.0, -std::atan2(-m(0, 2), cy), -std::atan2(-m(1, 0), m(1, 1))};
-}
-
-// rotations.euler2quat.
-Eigen::Vector4d euler2quat(const Eigen::Vector3d& e) {
-  const double ai = e[2] / 2, aj = -e[1] / 2, ak = e[0] / 2;
-  const double si = std::sin(ai), sj = std::sin(aj), sk = std::sin(ak);
-  const double ci = std::cos(ai), cj = std::cos(aj), ck = std::cos(ak);
-  const double cc = ci * ck, cs = ci * sk, sc = si * ck, ss = si * sk;
-  return {cj * cc + sj * ss, cj * cs - sj * sc, -(cj * ss + sj * cc), cj * sc - sj * cs};
-}
-
-// rotations.get_parallel_rotations, then euler2quat of each (manipulate.py's parallel_quats).
+// manipulate.py's parallel_quats: euler2quat of each of rotations.py's parallel rotations.
 std::vector<Eigen::Vector4d> make_parallel_quaternions() {
-  const std::array<double, 4> mult90 = {0.0, kPi / 2, -kPi / 2, kPi};
-  std::vector<Eigen::Vector3d> rotations;
-  for (double a : mult90)      // itertools.product(mult90, repeat=3): the first factor is the
-    for (double b : mult90)    // slowest
-      for (double c : mult90) {
-        Eigen::Vector3d canonical = mat2euler(euler2mat(Eigen::Vector3d(a, b, c)));
-        for (int k = 0; k < 3; ++k) canonical[k] = std::nearbyint(canonical[k] / (kPi / 2));
-        if (canonical[0] == -2) canonical[0] = 2;
-        if (canonical[2] == -2) canonical[2] = 2;
-        canonical *= kPi / 2;
-        if (std::none_of(rotations.begin(), rotations.end(),
-                         [&](const Eigen::Vector3d& r) { return r == canonical; }))
-          rotations.push_back(canonical);
-      }
-  if (rotations.size() != 24)
-    throw std::logic_error("get_parallel_rotations: " + std::to_string(rotations.size()) + " rotations, not 24");
   std::vector<Eigen::Vector4d> quats;
-  for (const auto& r : rotations) quats.push_back(euler2quat(r));
+  for (const Eigen::Vector3d& r : tasks::get_parallel_rotations()) quats.push_back(tasks::euler2quat(r));
   return quats;
 }
 

@@ -1,7 +1,7 @@
 #include "fetch.hpp"
 
 #include "goalbench/robots/urdf.hpp"
-#include "rotations.hpp"
+#include "goalbench/tasks/rotations.hpp"
 
 #include <cmath>
 #include <limits>

@@ -12,27 +12,9 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 std::array<ParallelRotation, 24> build_parallel_rotations() {
-  // rotations.py's get_parallel_rotations(): every Euler triple of multiples of 90 degrees, in
-  // itertools.product order, canonicalised through the matrix, first occurrences kept.
-  const double quarter = kPi / 2;
-  const std::array<double, 4> mult90 = {0.0, quarter, -quarter, kPi};
-  std::vector<Eigen::Vector3d> found;
-  for (double a : mult90) {
-    for (double b : mult90) {
-      for (double c : mult90) {
-        // nearbyint rounds half to even, like np.round.
-        Eigen::Vector3d canonical = (mat2euler(euler2mat(Eigen::Vector3d(a, b, c))) / quarter)
-                                        .unaryExpr([](double v) { return std::nearbyint(v); });
-        if (canonical[0] == -2) canonical[0] = 2;
-        if (canonical[2] == -2) canonical[2] = 2;
-        canonical *= quarter;
-        if (std::find(found.begin(), found.end(), canonical) == found.end()) found.push_back(canonical);
-      }
-    }
-  }
-  if (found.size() != 24) throw std::logic_error("parallel_rotations: expected 24 rotations");
   std::array<ParallelRotation, 24> rotations;
-  for (std::size_t i = 0; i < rotations.size(); ++i) rotations[i] = {found[i], euler2quat(found[i])};
+  for (std::size_t i = 0; i < rotations.size(); ++i)
+    rotations[i] = {get_parallel_rotations()[i], euler2quat(get_parallel_rotations()[i])};
   return rotations;
 }
 
@@ -60,12 +42,6 @@ Eigen::Vector4d sample_rotation(TargetRotation target_rotation, Rng& rng) {
 }
 
 }  // namespace
-
-Eigen::Vector4d quat_from_angle_and_axis(double angle, const Eigen::Vector3d& axis) {
-  Eigen::Vector4d q;
-  q << std::cos(angle / 2), std::sin(angle / 2) * (axis / axis.norm());
-  return q / q.norm();
-}
 
 const std::array<ParallelRotation, 24>& parallel_rotations() {
   static const std::array<ParallelRotation, 24> rotations = build_parallel_rotations();

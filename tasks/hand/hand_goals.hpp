@@ -1,11 +1,12 @@
 // Goal and rotation math of the Shadow-hand tasks (gym's robotics/hand/manipulate.py and
 // hand/reach.py, HandReach-v0 / HandManipulate*-v0), kept apart from the physics so that it can
 // be checked against the reference on its own. Quaternions are (w, x, y, z) as in the reference;
-// the rotations.py helpers (quat_mul, euler2quat, ...) live in fetch/rotations.hpp.
+// the rotations.py helpers (quat_mul, euler2quat, get_parallel_rotations, ...) live in
+// goalbench/tasks/rotations.hpp.
 #pragma once
 
-#include "../fetch/rotations.hpp"
 #include "goalbench/tasks/env.hpp"
+#include "goalbench/tasks/rotations.hpp"
 
 #include <Eigen/Core>
 
@@ -14,9 +15,6 @@
 namespace goalbench::tasks::hand {
 
 using Vector7 = Eigen::Matrix<double, 7, 1>;  // object qpos / manipulate goal: position, quaternion
-
-// The axis is normalised first, so any non-zero vector will do.
-Eigen::Vector4d quat_from_angle_and_axis(double angle, const Eigen::Vector3d& axis);
 
 // One of the 24 rotations that map the coordinate axes onto the coordinate axes.
 struct ParallelRotation {

@@ -1,12 +1,17 @@
 // Rotation conventions of the reference tasks (gym's robotics/rotations.py), shared by the Fetch
-// and Shadow-hand tasks. Quaternions are (w, x, y, z); Euler angles rotate about x, then the new
+// and Shadow-hand tasks and their MuJoCo references. Quaternions are (w, x, y, z); Euler angles rotate about x, then the new
 // y, then the new z (R = Rx Ry Rz), MuJoCo's default.
 #pragma once
 
 #include <Eigen/Core>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <numbers>
+#include <stdexcept>
+#include <vector>
 
 namespace goalbench::tasks {
 
@@ -75,6 +80,41 @@ inline Eigen::Vector4d quat_mul(const Eigen::Vector4d& a, const Eigen::Vector4d&
           a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
           a[0] * b[2] + a[2] * b[0] + a[3] * b[1] - a[1] * b[3],
           a[0] * b[3] + a[3] * b[0] + a[1] * b[2] - a[2] * b[1]};
+}
+
+// manipulate.py's quat_from_angle_and_axis: the axis is normalised first, any non-zero one will do.
+inline Eigen::Vector4d quat_from_angle_and_axis(double angle, const Eigen::Vector3d& axis) {
+  Eigen::Vector4d q;
+  q << std::cos(angle / 2), std::sin(angle / 2) * (axis / axis.norm());
+  return q / q.norm();
+}
+
+// get_parallel_rotations(): the 24 rotations that map the coordinate axes onto the coordinate
+// axes, as Euler triples in the reference's order (every triple of multiples of 90 degrees in
+// itertools.product order, canonicalised through the matrix, first occurrences kept), which its
+// samplers index into.
+inline const std::array<Eigen::Vector3d, 24>& get_parallel_rotations() {
+  static const std::array<Eigen::Vector3d, 24> rotations = [] {
+    const double quarter = std::numbers::pi / 2;
+    const std::array<double, 4> mult90 = {0.0, quarter, -quarter, std::numbers::pi};
+    std::vector<Eigen::Vector3d> found;
+    for (double a : mult90)
+      for (double b : mult90)
+        for (double c : mult90) {
+          // nearbyint rounds half to even, like np.round.
+          Eigen::Vector3d canonical = (mat2euler(euler2mat(Eigen::Vector3d(a, b, c))) / quarter)
+                                          .unaryExpr([](double v) { return std::nearbyint(v); });
+          if (canonical[0] == -2) canonical[0] = 2;
+          if (canonical[2] == -2) canonical[2] = 2;
+          canonical *= quarter;
+          if (std::find(found.begin(), found.end(), canonical) == found.end()) found.push_back(canonical);
+        }
+    if (found.size() != 24) throw std::logic_error("get_parallel_rotations: expected 24 rotations");
+    std::array<Eigen::Vector3d, 24> out;
+    std::copy(found.begin(), found.end(), out.begin());
+    return out;
+  }();
+  return rotations;
 }
 
 }  // namespace goalbench::tasks
