@@ -103,19 +103,10 @@ void add_cameras(physics::Scene& scene, const FetchConfig& config, const Vec3& t
   const Vec3 gripper_start = robots::forward_kinematics(robot, q)[robot.require_link("grip")].position +
                              kSettleOffset + Vec3(0, 0, config.gripper_extra_height);
   const double reach = config.puck ? 1.3 : 1.0;  // the Slide table is 2.5 times as long
-  auto camera = [](std::string name, const Vec3& lookat, double distance, double azimuth, double elevation) {
-    physics::Camera c;
-    c.name = std::move(name);
-    c.lookat = lookat;
-    c.distance = distance;
-    c.azimuth = azimuth;
-    c.elevation = elevation;
-    return c;
-  };
-  scene.cameras = {camera("default", gripper_start, 2.5, 132.0, -14.0),
-                   camera("front", table_top, 1.5 * reach, 180.0, -40.0),
-                   camera("side", table_top, 1.6 * reach, 90.0, -30.0),
-                   camera("top", table_top, 1.6 * reach, 0.0, -90.0)};
+  scene.cameras = {physics::Camera{"default", gripper_start, 2.5, 132.0, -14.0},
+                   physics::Camera{"front", table_top, 1.5 * reach, 180.0, -40.0},
+                   physics::Camera{"side", table_top, 1.6 * reach, 90.0, -30.0},
+                   physics::Camera{"top", table_top, 1.6 * reach, 0.0, -90.0}};
 }
 
 TaskSpec make_spec(const FetchConfig& c) {

@@ -156,17 +156,8 @@ physics::Scene HandEnv::hand_scene(double floor_z) const {
   // The reference's _viewer_setup: looking at the palm from 0.5 m, azimuth 55, elevation -25.
   const std::vector<Pose> frames = robots::forward_kinematics(robot, std::vector<double>(robot.links.size(), 0.0));
   const Vec3 palm = frames[robot.require_link("palm")].position;
-  auto camera = [](std::string name, const Vec3& lookat, double distance, double azimuth, double elevation) {
-    physics::Camera c;
-    c.name = std::move(name);
-    c.lookat = lookat;
-    c.distance = distance;
-    c.azimuth = azimuth;
-    c.elevation = elevation;
-    return c;
-  };
-  scene.cameras = {camera("default", palm, 0.5, 55.0, -25.0), camera("front", palm, 0.55, -90.0, -35.0),
-                   camera("top", palm + Vec3(0, -0.05, 0), 0.6, -90.0, -89.0)};
+  scene.cameras = {physics::Camera{"default", palm, 0.5, 55.0, -25.0}, physics::Camera{"front", palm, 0.55, -90.0, -35.0},
+                   physics::Camera{"top", palm + Vec3(0, -0.05, 0), 0.6, -90.0, -89.0}};
   return scene;
 }
 
