@@ -258,14 +258,8 @@ struct HandReference::Impl {
 
 HandReference::HandReference(const HandReferenceConfig& config) : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
-  s.params = &hand_task_params(config.task);
+  detail::open_reference(s, hand_task_params(config.task), config.reference_dir);
   const HandTaskParams& p = *s.params;
-  s.model_path = config.reference_dir / p.model_file;
-
-  detail::LoadedModel loaded =
-      detail::load_model(s.model_path, config.reference_dir, [&s](const std::string& what) { s.fail(what); });
-  s.model = std::move(loaded.model);
-  s.data = std::move(loaded.data);
   const mjModel* m = s.model.get();
 
   // Names the env uses.

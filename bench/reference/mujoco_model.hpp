@@ -35,6 +35,17 @@ struct LoadedModel {
 // Loads `file`; a missing file or MuJoCo's refusal goes to `fail` (with MuJoCo's error text).
 LoadedModel load_model(const std::filesystem::path& file, const std::filesystem::path& reference_dir, const Fail& fail);
 
+// Fills a reference's state with its task's parameters, model file, model and data. `State` has
+// params, model_path, model, data and fail(what) (which names the task and the file, and throws).
+template <class State, class Params>
+void open_reference(State& s, const Params& params, const std::filesystem::path& reference_dir) {
+  s.params = &params;
+  s.model_path = reference_dir / params.model_file;
+  LoadedModel loaded = load_model(s.model_path, reference_dir, [&s](const std::string& what) { s.fail(what); });
+  s.model = std::move(loaded.model);
+  s.data = std::move(loaded.data);
+}
+
 // The id of a named element; a missing name goes to `fail` ("the model has no site named ...").
 int require_id(const mjModel* model, mjtObj type, const char* name, const char* kind, const Fail& fail);
 
