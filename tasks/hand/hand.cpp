@@ -458,7 +458,7 @@ Vector HandManipulateEnv::sample_goal(Rng& rng) const {
 }
 
 Vector HandManipulateEnv::goal_distance(const GoalBatch& achieved, const GoalBatch& desired) const {
-  Env::goal_distance(achieved, desired);  // checks the shapes
+  check_goal_batches(achieved, desired);
   const GoalDistances d = goal_distances(achieved, desired, config_.goal);
   return (d.position / config_.goal.distance_threshold).cwiseMax(d.rotation / config_.goal.rotation_threshold);
 }

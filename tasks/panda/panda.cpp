@@ -323,7 +323,7 @@ Vector PandaEnv::sample_goal(Rng& rng) const {
 
 Vector PandaEnv::goal_distance(const GoalBatch& achieved, const GoalBatch& desired) const {
   if (config_.task != PandaTask::Flip) return Env::goal_distance(achieved, desired);
-  Env::goal_distance(achieved, desired);  // the shape checks
+  check_goal_batches(achieved, desired);
   Vector d(achieved.rows());
   for (Eigen::Index i = 0; i < achieved.rows(); ++i) {
     const double dot = achieved.row(i).normalized().dot(desired.row(i).normalized());

@@ -43,11 +43,15 @@ StepResult Env::step(const Vector& action) {
   return r;
 }
 
-Vector Env::goal_distance(const GoalBatch& achieved, const GoalBatch& desired) const {
+void Env::check_goal_batches(const GoalBatch& achieved, const GoalBatch& desired) const {
   if (achieved.rows() != desired.rows() || achieved.cols() != spec_.goal_dim || desired.cols() != spec_.goal_dim)
     throw std::invalid_argument(spec_.id + ": goal batches must both be N x " + std::to_string(spec_.goal_dim) +
                                 " (got " + std::to_string(achieved.rows()) + "x" + std::to_string(achieved.cols()) +
                                 " and " + std::to_string(desired.rows()) + "x" + std::to_string(desired.cols()) + ")");
+}
+
+Vector Env::goal_distance(const GoalBatch& achieved, const GoalBatch& desired) const {
+  check_goal_batches(achieved, desired);
   return (achieved - desired).rowwise().norm();
 }
 

@@ -109,6 +109,8 @@ class Env {
   Env(TaskSpec spec, const EnvOptions& options);
   // Compiles the scene on the chosen backend. Called once by the task's constructor.
   void build_world(const physics::Scene& scene);
+  // Throws std::invalid_argument unless both batches are N x goal_dim.
+  void check_goal_batches(const GoalBatch& achieved, const GoalBatch& desired) const;
 
   // Hooks, in the order of an episode.
   virtual void initialize_episode(Rng& rng) = 0;   // set the physics state; the goal follows
