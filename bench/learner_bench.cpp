@@ -1,5 +1,5 @@
 // One SAC gradient update (batch 256, 3 x 256 networks, a Fetch-sized problem), on one thread and
-// with the twin critics on two threads; items/s = updates/s.
+// with the batch's two halves on two threads; items/s = updates/s.
 #include "goalbench/learner/sac.hpp"
 
 #include <benchmark/benchmark.h>
@@ -9,7 +9,7 @@ namespace {
 void BM_SacUpdate(benchmark::State& state) {
   const goalbench::learner::SacDimensions dims{25, 3, 4};
   goalbench::learner::SacOptions options;
-  options.parallel_critics = state.range(0) == 2;
+  options.parallel_update = state.range(0) == 2;
   goalbench::learner::Sac agent(dims, options, 1);
   const int B = 256;
   const goalbench::learner::TransitionBatch batch = goalbench::learner::random_transition_batch(dims, B, 2);

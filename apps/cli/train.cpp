@@ -157,11 +157,11 @@ int run_bench_learner(const BenchLearnerOptions& o, std::ostream& out, std::ostr
   const int B = 256;
   const learner::TransitionBatch batch = learner::random_transition_batch(dims, B, 2);
 
-  // One thread, and the twin critics on two threads, measured in alternating rounds (the machine
+  // One thread, and the batch's two halves on two threads, measured in alternating rounds (the machine
   // is shared); the best round of each counts.
   learner::SacOptions serial_options, parallel_options;
-  serial_options.parallel_critics = false;
-  parallel_options.parallel_critics = true;
+  serial_options.parallel_update = false;
+  parallel_options.parallel_update = true;
   learner::Sac serial(dims, serial_options, 1), parallel(dims, parallel_options, 1);
   for (int i = 0; i < 10; ++i) {  // warm up caches, the allocator and the helper thread
     serial.update(batch);
@@ -189,15 +189,15 @@ int run_bench_learner(const BenchLearnerOptions& o, std::ostream& out, std::ostr
     j["mflop_per_update"] = mflop;
     j["updates_per_s"] = best_serial;
     j["gflop_per_s"] = best_serial * mflop / 1e3;
-    j["parallel_critics_updates_per_s"] = best_parallel;
-    j["parallel_critics_speedup"] = best_parallel / best_serial;
+    j["parallel_update_updates_per_s"] = best_parallel;
+    j["parallel_update_speedup"] = best_parallel / best_serial;
     out << j.dump(2) << '\n';
   } else {
     out << "SAC update, batch " << B << ", networks 3x256, observation 25, goal 3, action 4\n"
         << "  MFLOP per update          " << fixed(mflop, 1) << "\n"
         << "  one thread                " << fixed(best_serial, 1) << " updates/s, " << fixed(best_serial * mflop / 1e3, 1)
         << " GFLOP/s\n"
-        << "  twin critics on 2 threads " << fixed(best_parallel, 1) << " updates/s (" << fixed(best_parallel / best_serial, 2)
+        << "  2 threads (batch halves)  " << fixed(best_parallel, 1) << " updates/s (" << fixed(best_parallel / best_serial, 2)
         << "x)\n";
   }
   return 0;

@@ -209,7 +209,7 @@ void ValueEnsemble::train_member(int k, const learner::TransitionBatch& b) {
   in.bottomRows(d.action) = b.actions;
   const Eigen::RowVectorXf error = q_[k].forward(in, cache) - y;
   q_[k].zero_gradients();
-  q_[k].backward(error / static_cast<float>(B), cache, true, nullptr);
+  q_[k].backward(error / static_cast<float>(B), cache, &q_[k].gradients(), nullptr);
   optimizers_[k].step(q_[k]);
 }
 

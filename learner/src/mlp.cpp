@@ -26,8 +26,8 @@ Mlp<Scalar>::Mlp(std::vector<int> sizes, std::mt19937_64& rng, Init init) : size
     }
     weights_.push_back(std::move(w));
     biases_.push_back(Vector::Zero(out));
-    weight_gradients_.push_back(Matrix::Zero(out, in));
-    bias_gradients_.push_back(Vector::Zero(out));
+    gradients_.weights.push_back(Matrix::Zero(out, in));
+    gradients_.biases.push_back(Vector::Zero(out));
   }
 }
 
@@ -50,7 +50,7 @@ const typename Mlp<Scalar>::Matrix& Mlp<Scalar>::forward(const Eigen::Ref<const 
 
 template <typename Scalar>
 void Mlp<Scalar>::backward(const Eigen::Ref<const Matrix>& output_gradient, Cache& cache,
-                           bool accumulate_parameter_gradients, Matrix* input_gradient) {
+                           Gradients* parameter_gradients, Matrix* input_gradient) const {
   const int n = layers();
   if (static_cast<int>(cache.activations.size()) != n + 1 || output_gradient.rows() != outputs() ||
       output_gradient.cols() != cache.activations[n].cols())
@@ -59,9 +59,9 @@ void Mlp<Scalar>::backward(const Eigen::Ref<const Matrix>& output_gradient, Cach
   cache.deltas[n - 1] = output_gradient;
   for (int l = n - 1; l >= 0; --l) {
     const Matrix& delta = cache.deltas[l];  // dL/d(pre-activation of layer l)
-    if (accumulate_parameter_gradients) {
-      weight_gradients_[l].noalias() += delta * cache.activations[l].transpose();
-      bias_gradients_[l] += delta.rowwise().sum();
+    if (parameter_gradients) {
+      parameter_gradients->weights[l].noalias() += delta * cache.activations[l].transpose();
+      parameter_gradients->biases[l] += delta.rowwise().sum();
     }
     if (l == 0) {
       if (input_gradient) input_gradient->noalias() = weights_[0].transpose() * delta;
@@ -76,9 +76,19 @@ void Mlp<Scalar>::backward(const Eigen::Ref<const Matrix>& output_gradient, Cach
 }
 
 template <typename Scalar>
-void Mlp<Scalar>::zero_gradients() {
-  for (auto& g : weight_gradients_) g.setZero();
-  for (auto& g : bias_gradients_) g.setZero();
+void Mlp<Scalar>::Gradients::set_zero() {
+  for (auto& g : weights) g.setZero();
+  for (auto& g : biases) g.setZero();
+}
+
+template <typename Scalar>
+typename Mlp<Scalar>::Gradients& Mlp<Scalar>::Gradients::operator+=(const Gradients& other) {
+  if (other.weights.size() != weights.size()) throw std::invalid_argument("adding gradients of networks of different shapes");
+  for (std::size_t l = 0; l < weights.size(); ++l) {
+    weights[l] += other.weights[l];
+    biases[l] += other.biases[l];
+  }
+  return *this;
 }
 
 template <typename Scalar>
@@ -132,8 +142,8 @@ Mlp<Scalar> Mlp<Scalar>::load(ByteReader& in) {
     in.get_matrix_shaped(w, net.sizes_[l + 1], net.sizes_[l], "weight " + std::to_string(l));
     in.get_matrix_shaped(b, net.sizes_[l + 1], 1, "bias " + std::to_string(l));
     if (!w.allFinite() || !b.allFinite()) in.fail("non-finite parameters in layer " + std::to_string(l));
-    net.weight_gradients_.push_back(Matrix::Zero(w.rows(), w.cols()));
-    net.bias_gradients_.push_back(Vector::Zero(b.size()));
+    net.gradients_.weights.push_back(Matrix::Zero(w.rows(), w.cols()));
+    net.gradients_.biases.push_back(Vector::Zero(b.size()));
     net.weights_.push_back(std::move(w));
     net.biases_.push_back(std::move(b));
   }
@@ -172,9 +182,9 @@ void Adam<Scalar>::step(Mlp<Scalar>& network) {
   const double step_size = options_.learning_rate * std::sqrt(correction2) / correction1;
   const double eps_hat = options_.epsilon * std::sqrt(correction2);
   for (std::size_t l = 0; l < m_weights_.size(); ++l) {
-    adam_update(network.weights()[l], network.weight_gradients()[l], m_weights_[l], v_weights_[l], options_.beta1,
+    adam_update(network.weights()[l], network.gradients().weights[l], m_weights_[l], v_weights_[l], options_.beta1,
                 options_.beta2, step_size, eps_hat);
-    adam_update(network.biases()[l], network.bias_gradients()[l], m_biases_[l], v_biases_[l], options_.beta1,
+    adam_update(network.biases()[l], network.gradients().biases[l], m_biases_[l], v_biases_[l], options_.beta1,
                 options_.beta2, step_size, eps_hat);
   }
 }

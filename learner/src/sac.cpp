@@ -189,7 +189,7 @@ void Sac::sync_lagged(ValueSource from) {
 }
 
 void Sac::both(const std::function<void()>& first, const std::function<void()>& second) {
-  if (!options_.parallel_critics) {
+  if (!options_.parallel_update) {
     first();
     second();
     return;
@@ -198,46 +198,85 @@ void Sac::both(const std::function<void()>& first, const std::function<void()>& 
   pair_->run(first, second);
 }
 
-double Sac::actor_loss(const Matrix& actor_in, PolicySample& p, bool gradient) {
+void Sac::on_shards(Eigen::Index batch_size, const std::function<void(Shard&)>& f) {
+  Shard* h = scratch_.shards;
+  h[0].begin = 0;
+  h[0].size = (batch_size + 1) / 2;
+  h[1].begin = h[0].size;
+  h[1].size = batch_size - h[0].size;
+  if (h[1].size == 0) {
+    f(h[0]);
+    return;
+  }
+  both([&] { f(h[0]); }, [&] { f(h[1]); });
+}
+
+namespace {
+
+// into = the shards' gradients summed, in a fixed order.
+void sum_shards(Mlp<float>::Gradients& into, const Mlp<float>::Gradients& first, const Mlp<float>::Gradients& second,
+                bool second_used) {
+  into = first;
+  if (second_used) into += second;
+}
+
+// A shard's gradient buffer, zeroed (shaped like the network's own on first use).
+void zeroed_like(Mlp<float>::Gradients& buffer, const Mlp<float>& network) {
+  if (buffer.weights.size() != network.gradients().weights.size()) buffer = network.gradients();
+  buffer.set_zero();
+}
+
+}  // namespace
+
+void Sac::actor_shard(const Matrix& actor_in, const Matrix& noise, float alpha, bool gradient, Shard& h) const {
   const int A = dims_.action;
-  const Eigen::Index B = actor_in.cols();
-  const float inv_b = 1.0f / static_cast<float>(B);
-  const float alpha = static_cast<float>(entropy_coef());
-  UpdateScratch& s = scratch_;
-  const Matrix& actor_out = actor_.forward(actor_in, s.actor_cache);
+  const Eigen::Index n = h.size;
+  const float inv_b = 1.0f / static_cast<float>(actor_in.cols());
+  const auto in = actor_in.middleCols(h.begin, n);
+  const Matrix& actor_out = actor_.forward(in, h.actor_cache);
+  PolicySample& p = h.sample;
+  p.noise = noise.middleCols(h.begin, n);
   squash(actor_out, p);
-  s.critic_in_policy.resize(actor_in.rows() + A, B);
-  s.critic_in_policy << actor_in, p.action;
-  both([&] { q1_.forward(s.critic_in_policy, s.q1_policy_cache); },
-       [&] { q2_.forward(s.critic_in_policy, s.q2_policy_cache); });
-  const auto q1_pi = s.q1_policy_cache.activations.back().row(0);
-  const auto q2_pi = s.q2_policy_cache.activations.back().row(0);
+  h.critic_in_policy.resize(in.rows() + A, n);
+  h.critic_in_policy << in, p.action;
+  const auto q1_pi = q1_.forward(h.critic_in_policy, h.q1_policy_cache).row(0);
+  const auto q2_pi = q2_.forward(h.critic_in_policy, h.q2_policy_cache).row(0);
   // dL/dQ = -1/B on whichever critic is the smaller for that sample.
-  Eigen::RowVectorXf grad_q1(B), grad_q2(B);
-  double loss = 0;
-  for (Eigen::Index b = 0; b < B; ++b) {
+  Eigen::RowVectorXf grad_q1(n), grad_q2(n);
+  h.actor_loss = h.log_prob = 0;
+  for (Eigen::Index b = 0; b < n; ++b) {
     const bool first = q1_pi[b] <= q2_pi[b];
     grad_q1[b] = first ? -inv_b : 0.0f;
     grad_q2[b] = first ? 0.0f : -inv_b;
-    loss += alpha * p.log_prob[b] - std::min(q1_pi[b], q2_pi[b]);
+    h.actor_loss += alpha * p.log_prob[b] - std::min(q1_pi[b], q2_pi[b]);
+    h.log_prob += p.log_prob[b];
   }
-  if (!gradient) return loss * inv_b;
-  both([&] { q1_.backward(grad_q1, s.q1_policy_cache, false, &s.input_gradient_1); },
-       [&] { q2_.backward(grad_q2, s.q2_policy_cache, false, &s.input_gradient_2); });
-  const Eigen::Index action_row = actor_in.rows();
-  const Matrix grad_action = s.input_gradient_1.middleRows(action_row, A) + s.input_gradient_2.middleRows(action_row, A);
+  if (!gradient) return;
+  q1_.backward(grad_q1, h.q1_policy_cache, nullptr, &h.input_gradient_1);
+  q2_.backward(grad_q2, h.q2_policy_cache, nullptr, &h.input_gradient_2);
+  const Eigen::Index action_row = in.rows();
+  const Matrix grad_action = h.input_gradient_1.middleRows(action_row, A) + h.input_gradient_2.middleRows(action_row, A);
   // Through tanh: da/du = 1 - a^2; d(log pi)/du = 2 a (from -log(1 - tanh(u)^2)); u = mean + std * noise.
   const Matrix grad_u = (grad_action.array() * (1.0f - p.action.array().square()) + (alpha * inv_b * 2.0f) * p.action.array()).matrix();
   const float half_range = 0.5f * static_cast<float>(options_.log_std_max - options_.log_std_min);
   // d(log pi)/d(log_std) = -1 with the noise held fixed; log_std = lo + half_range (tanh(pre) + 1).
   const Matrix grad_log_std = (grad_u.array() * p.std.array() * p.noise.array() - alpha * inv_b).matrix();
   const auto pre_log_std = actor_out.bottomRows(A).array().tanh();
-  Matrix grad_out(2 * A, B);
+  Matrix grad_out(2 * A, n);
   grad_out.topRows(A) = grad_u;
   grad_out.bottomRows(A) = (grad_log_std.array() * half_range * (1.0f - pre_log_std.square())).matrix();
-  actor_.zero_gradients();
-  actor_.backward(grad_out, s.actor_cache, true, nullptr);
-  return loss * inv_b;
+  zeroed_like(h.actor_gradients, actor_);
+  actor_.backward(grad_out, h.actor_cache, &h.actor_gradients, nullptr);
+}
+
+double Sac::actor_loss(const Matrix& actor_in, const Matrix& noise, bool gradient, double* mean_log_prob) {
+  const Eigen::Index B = actor_in.cols();
+  const float alpha = static_cast<float>(entropy_coef());
+  on_shards(B, [&](Shard& h) { actor_shard(actor_in, noise, alpha, gradient, h); });
+  const Shard* h = scratch_.shards;
+  if (gradient) sum_shards(actor_.gradients(), h[0].actor_gradients, h[1].actor_gradients, h[1].size > 0);
+  if (mean_log_prob) *mean_log_prob = (h[0].log_prob + h[1].log_prob) / static_cast<double>(B);
+  return (h[0].actor_loss + h[1].actor_loss) / static_cast<double>(B);
 }
 
 double Sac::actor_objective(const TransitionBatch& batch, const Matrix& noise, bool gradient) {
@@ -245,64 +284,83 @@ double Sac::actor_objective(const TransitionBatch& batch, const Matrix& noise, b
     throw std::invalid_argument("actor_objective(): the noise must be action_dim x batch size");
   Matrix in;
   actor_input(batch.observations, batch.goals, in);
-  PolicySample p;
-  p.noise = noise;
-  return actor_loss(in, p, gradient);
+  return actor_loss(in, noise, gradient, nullptr);
+}
+
+void Sac::critic_shard(const TransitionBatch& batch, float alpha, Shard& h) const {
+  const int A = dims_.action;
+  const Eigen::Index n = h.size;
+  const float inv_b = 1.0f / static_cast<float>(batch.observations.cols());
+  const float gamma = static_cast<float>(options_.gamma);
+  const float clip_low = static_cast<float>(-1.0 / (1.0 - options_.gamma));
+  const UpdateScratch& s = scratch_;
+
+  // TD target: y = r + gamma (1 - done) (min_i Q'_i(s', a') - alpha log pi(a'|s')), a' ~ pi(s').
+  const auto next_in = s.actor_in_next.middleCols(h.begin, n);
+  h.next_sample.noise = s.next_noise.middleCols(h.begin, n);
+  squash(actor_.forward(next_in, h.actor_next_cache), h.next_sample);
+  h.critic_in_next.resize(next_in.rows() + A, n);
+  h.critic_in_next << next_in, h.next_sample.action;
+  const auto q1_next = q1_target_.forward(h.critic_in_next, h.q1_target_cache).row(0);
+  const auto q2_next = q2_target_.forward(h.critic_in_next, h.q2_target_cache).row(0);
+  Eigen::RowVectorXf& y = h.target;
+  y.resize(n);
+  for (Eigen::Index b = 0; b < n; ++b) {
+    const Eigen::Index i = h.begin + b;
+    const float soft_next = std::min(q1_next[b], q2_next[b]) - alpha * h.next_sample.log_prob[b];
+    y[b] = static_cast<float>(batch.rewards[i]) + gamma * (1.0f - static_cast<float>(batch.terminals[i])) * soft_next;
+    if (options_.clip_target) y[b] = std::clamp(y[b], clip_low, 0.0f);
+  }
+
+  // Gradients of 0.5 * mean (Q_i(s, a) - y)^2 for each critic.
+  const auto critic_in = s.critic_in.middleCols(h.begin, n);
+  auto critic = [&](const Mlp<float>& q, Mlp<float>::Cache& cache, Mlp<float>::Gradients& gradients, double& squared) {
+    const Eigen::RowVectorXf error = q.forward(critic_in, cache) - y;
+    squared = static_cast<double>(error.squaredNorm());
+    zeroed_like(gradients, q);
+    q.backward(error * inv_b, cache, &gradients, nullptr);
+  };
+  critic(q1_, h.q1_cache, h.q1_gradients, h.squared_error_1);
+  critic(q2_, h.q2_cache, h.q2_gradients, h.squared_error_2);
 }
 
 UpdateStats Sac::update(const TransitionBatch& batch) {
   const int A = dims_.action;
   const Eigen::Index B = batch.observations.cols();
-  const float inv_b = 1.0f / static_cast<float>(B);
   const float alpha = static_cast<float>(entropy_coef());
-  const float gamma = static_cast<float>(options_.gamma);
   UpdateScratch& s = scratch_;
   actor_input(batch.observations, batch.goals, s.actor_in);
   actor_input(batch.next_observations, batch.goals, s.actor_in_next);
-
-  // TD target: y = r + gamma (1 - done) (min_i Q'_i(s', a') - alpha log pi(a'|s')), a' ~ pi(s').
-  sample_policy(actor_.forward(s.actor_in_next, s.actor_next_cache), &rng_, s.next_sample);
-  s.critic_in_next.resize(s.actor_in_next.rows() + A, B);
-  s.critic_in_next << s.actor_in_next, s.next_sample.action;
-  both([&] { q1_target_.forward(s.critic_in_next, s.q1_target_cache); },
-       [&] { q2_target_.forward(s.critic_in_next, s.q2_target_cache); });
-  const auto q1_next = s.q1_target_cache.activations.back().row(0);
-  const auto q2_next = s.q2_target_cache.activations.back().row(0);
-  Eigen::RowVectorXf y(B);
-  const float clip_low = static_cast<float>(-1.0 / (1.0 - options_.gamma));
-  for (Eigen::Index b = 0; b < B; ++b) {
-    const float soft_next = std::min(q1_next[b], q2_next[b]) - alpha * s.next_sample.log_prob[b];
-    y[b] = static_cast<float>(batch.rewards[b]) + gamma * (1.0f - static_cast<float>(batch.terminals[b])) * soft_next;
-    if (options_.clip_target) y[b] = std::clamp(y[b], clip_low, 0.0f);
-  }
-
-  // Critic step: minimise 0.5 * mean (Q_i(s, a) - y)^2 for each critic.
   s.critic_in.resize(s.actor_in.rows() + A, B);
   s.critic_in << s.actor_in, batch.actions;
+  // All noise drawn here, in one order, so that how the batch is split cannot change it.
+  draw_noise(s.next_noise, A, B, rng_);
+  draw_noise(s.noise, A, B, rng_);
+
+  // Critic step: minimise 0.5 * mean (Q_i(s, a) - y)^2 for each critic.
+  on_shards(B, [&](Shard& h) { critic_shard(batch, alpha, h); });
+  const Shard* h = s.shards;
+  const bool second = h[1].size > 0;
+  both(
+      [&] {
+        sum_shards(q1_.gradients(), h[0].q1_gradients, h[1].q1_gradients, second);
+        q1_optimizer_.step(q1_);
+      },
+      [&] {
+        sum_shards(q2_.gradients(), h[0].q2_gradients, h[1].q2_gradients, second);
+        q2_optimizer_.step(q2_);
+      });
   UpdateStats stats;
-  double squared_error[2] = {0, 0};
-  auto critic_step = [&](Mlp<float>& q, Adam<float>& optimizer, Mlp<float>::Cache& cache, double& squared) {
-    const Eigen::RowVectorXf error = q.forward(s.critic_in, cache) - y;
-    squared = static_cast<double>(error.squaredNorm());
-    q.zero_gradients();
-    q.backward(error * inv_b, cache, true, nullptr);
-    optimizer.step(q);
-  };
-  both([&] { critic_step(q1_, q1_optimizer_, s.q1_cache, squared_error[0]); },
-       [&] { critic_step(q2_, q2_optimizer_, s.q2_cache, squared_error[1]); });
-  stats.critic_loss = 0.5 * (squared_error[0] + squared_error[1]) * inv_b;
+  stats.critic_loss = 0.5 * (h[0].squared_error_1 + h[1].squared_error_1 + h[0].squared_error_2 + h[1].squared_error_2) /
+                      static_cast<double>(B);
 
   // Actor step: minimise mean(alpha log pi(a|s) - min_i Q_i(s, a)), a = tanh(mean + std * noise).
-  PolicySample& p = s.sample;
-  draw_noise(p.noise, A, B, rng_);
-  stats.actor_loss = actor_loss(s.actor_in, p, true);
+  double mean_log_prob = 0;
+  stats.actor_loss = actor_loss(s.actor_in, s.noise, true, &mean_log_prob);
   actor_optimizer_.step(actor_);
 
   // Entropy step: minimise -log(alpha) * mean(log pi + target entropy).
-  if (options_.tune_entropy) {
-    const double mean_log_prob = static_cast<double>(p.log_prob.mean());
-    entropy_optimizer_.step(log_entropy_coef_, -(mean_log_prob + options_.target_entropy));
-  }
+  if (options_.tune_entropy) entropy_optimizer_.step(log_entropy_coef_, -(mean_log_prob + options_.target_entropy));
   stats.entropy_coef = entropy_coef();
   return stats;
 }

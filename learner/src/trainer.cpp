@@ -215,7 +215,7 @@ nlohmann::json to_json(const TrainOptions& o) {
                         {"log_std_min", o.sac.log_std_min},
                         {"log_std_max", o.sac.log_std_max},
                         {"init", o.sac.init == Init::Xavier ? "xavier" : "he"},
-                        {"parallel_critics", o.sac.parallel_critics}};
+                        {"parallel_update", o.sac.parallel_update}};
   return {{"algorithm", o.her ? "sac+her" : "sac"},
           {"task", o.task},
           {"backend", o.backend},
@@ -281,7 +281,7 @@ TrainOptions train_options_from_json(const nlohmann::json& j) {
   const auto init = field<std::string>(sac, "init", sw);
   if (init != "xavier" && init != "he") throw std::runtime_error(sw + ": field 'init' is '" + init + "', expected xavier or he");
   o.sac.init = init == "xavier" ? Init::Xavier : Init::He;
-  o.sac.parallel_critics = field<bool>(sac, "parallel_critics", sw);
+  o.sac.parallel_update = field<bool>(sac, "parallel_update", sw);
   return o;
 }
 

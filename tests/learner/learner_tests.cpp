@@ -36,7 +36,7 @@ TEST(Mlp, BackwardMatchesNumericalGradients) {
   net.forward(x, cache);
   net.zero_gradients();
   MatrixD input_gradient(5, 4);
-  net.backward(w, cache, true, &input_gradient);
+  net.backward(w, cache, &net.gradients(), &input_gradient);
 
   const double h = 1e-6;
   auto check = [&](double& parameter, double analytic, const std::string& what) {
@@ -51,9 +51,9 @@ TEST(Mlp, BackwardMatchesNumericalGradients) {
   };
   for (int l = 0; l < net.layers(); ++l) {
     for (Eigen::Index i = 0; i < net.weights()[l].size(); ++i)
-      check(net.weights()[l].data()[i], net.weight_gradients()[l].data()[i], "weight " + std::to_string(l));
+      check(net.weights()[l].data()[i], net.gradients().weights[l].data()[i], "weight " + std::to_string(l));
     for (Eigen::Index i = 0; i < net.biases()[l].size(); ++i)
-      check(net.biases()[l][i], net.bias_gradients()[l][i], "bias " + std::to_string(l));
+      check(net.biases()[l][i], net.gradients().biases[l][i], "bias " + std::to_string(l));
   }
   MatrixD x_perturbed = x;
   for (Eigen::Index i = 0; i < x.size(); ++i) {
@@ -74,12 +74,12 @@ TEST(Mlp, GradientsAccumulateUntilZeroed) {
   Mlp<double>::Cache cache;
   net.forward(x, cache);
   net.zero_gradients();
-  net.backward(g, cache, true, nullptr);
-  const MatrixD once = net.weight_gradients()[0];
-  net.backward(g, cache, true, nullptr);
-  EXPECT_TRUE(net.weight_gradients()[0].isApprox(2 * once));
+  net.backward(g, cache, &net.gradients(), nullptr);
+  const MatrixD once = net.gradients().weights[0];
+  net.backward(g, cache, &net.gradients(), nullptr);
+  EXPECT_TRUE(net.gradients().weights[0].isApprox(2 * once));
   net.zero_gradients();
-  EXPECT_EQ(net.weight_gradients()[0].norm(), 0.0);
+  EXPECT_EQ(net.gradients().weights[0].norm(), 0.0);
 }
 
 TEST(Mlp, XavierWeightsStayWithinTheGlorotLimit) {
@@ -98,13 +98,13 @@ TEST(Adam, FirstStepMovesEveryParameterByTheLearningRate) {
   Mlp<double>::Cache cache;
   net.forward(MatrixD::Random(3, 8), cache);
   net.zero_gradients();
-  net.backward(MatrixD::Random(2, 8), cache, true, nullptr);
+  net.backward(MatrixD::Random(2, 8), cache, &net.gradients(), nullptr);
   Adam<double> adam(net, {0.01});
   adam.step(net);
   // With bias correction the first step is lr * g / (|g| + eps): lr against the gradient's sign.
   for (int l = 0; l < net.layers(); ++l)
     for (Eigen::Index i = 0; i < net.weights()[l].size(); ++i) {
-      const double g = net.weight_gradients()[l].data()[i];
+      const double g = net.gradients().weights[l].data()[i];
       if (std::abs(g) < 1e-6) continue;
       EXPECT_NEAR(net.weights()[l].data()[i] - before.weights()[l].data()[i], -0.01 * (g > 0 ? 1 : -1), 1e-7);
     }
@@ -122,7 +122,7 @@ TEST(Adam, FitsALinearMap) {
     const Eigen::MatrixXf error = net.forward(x, cache) - A * x;
     loss = error.squaredNorm() / 64;
     net.zero_gradients();
-    net.backward(error * (2.0f / 64), cache, true, nullptr);
+    net.backward(error * (2.0f / 64), cache, &net.gradients(), nullptr);
     adam.step(net);
   }
   EXPECT_LT(loss, 1e-3);
@@ -374,6 +374,32 @@ TEST(Sac, CheckpointRoundTripGivesTheSameActionsAndUpdates) {
   EXPECT_EQ(a.act(obs, goals, true, ra, sa), b.act(obs, goals, true, rb, sb));
 }
 
+// The update's two halves of the batch on two threads give the numbers one thread gives, also for
+// batches that do not split evenly and for a batch of one.
+TEST(Sac, UpdatesGiveTheSameNumbersOnOneThreadAsOnTwo) {
+  const SacDimensions dims{6, 3, 2};
+  SacOptions serial_options, parallel_options;
+  serial_options.hidden = parallel_options.hidden = {32, 32};
+  serial_options.parallel_update = false;
+  parallel_options.parallel_update = true;
+  Sac serial(dims, serial_options, 3), parallel(dims, parallel_options, 3);
+  for (const int B : {37, 1, 16}) {
+    const TransitionBatch batch = random_transition_batch(dims, B, static_cast<std::uint64_t>(B));
+    for (int i = 0; i < 3; ++i) {
+      const UpdateStats s = serial.update(batch), p = parallel.update(batch);
+      EXPECT_EQ(s.critic_loss, p.critic_loss) << "batch " << B;
+      EXPECT_EQ(s.actor_loss, p.actor_loss) << "batch " << B;
+      EXPECT_EQ(s.entropy_coef, p.entropy_coef) << "batch " << B;
+    }
+    serial.update_targets();
+    parallel.update_targets();
+  }
+  const RowMatrix obs = RowMatrix::Random(5, 6), goals = RowMatrix::Random(5, 3);
+  EXPECT_EQ(serial.value(obs, goals, ValueSource::Online), parallel.value(obs, goals, ValueSource::Online));
+  EXPECT_EQ(serial.value(obs, goals, ValueSource::Target), parallel.value(obs, goals, ValueSource::Target));
+  EXPECT_EQ(serial.mean_actions(obs.transpose().cast<float>(), goals), parallel.mean_actions(obs.transpose().cast<float>(), goals));
+}
+
 TEST(Sac, ActorGradientMatchesNumericalDifferences) {
   // The reparameterised gradient through tanh, the log-std squashing, the entropy term and the
   // smaller of the twin critics, against central differences of the same objective (fixed noise).
@@ -390,7 +416,7 @@ TEST(Sac, ActorGradientMatchesNumericalDifferences) {
   const Eigen::MatrixXf noise = Eigen::MatrixXf::NullaryExpr(3, B, [&] { return normal(rng); });
   agent.actor_objective(batch, noise, true);
   Mlp<float>& actor = agent.actor();
-  const std::vector<Eigen::MatrixXf> analytic = actor.weight_gradients();
+  const std::vector<Eigen::MatrixXf> analytic = actor.gradients().weights;
   const float h = 2e-3f;
   int checked = 0;
   for (int l = 0; l < actor.layers(); ++l)

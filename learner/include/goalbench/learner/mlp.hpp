@@ -32,6 +32,14 @@ class Mlp {
     std::vector<Matrix> deltas;       // scratch for the backward pass
   };
 
+  // dL/d(parameters), layer by layer, shaped as the parameters.
+  struct Gradients {
+    std::vector<Matrix> weights;
+    std::vector<Vector> biases;
+    void set_zero();
+    Gradients& operator+=(const Gradients& other);
+  };
+
   Mlp() = default;
   // sizes = {inputs, hidden..., outputs}. Weights drawn from `init`, biases zero.
   Mlp(std::vector<int> sizes, std::mt19937_64& rng, Init init = Init::Xavier);
@@ -43,21 +51,23 @@ class Mlp {
 
   // The output for the columns of `input`; cache.activations[0] becomes a copy of the input.
   const Matrix& forward(const Eigen::Ref<const Matrix>& input, Cache& cache) const;
-  // Backpropagates dL/d(output) through the pass recorded in `cache`. Adds dL/d(parameters) to the
-  // gradients when `accumulate_parameter_gradients`; writes dL/d(input) when `input_gradient` is
-  // not null. Skipping either saves its matrix products.
-  void backward(const Eigen::Ref<const Matrix>& output_gradient, Cache& cache, bool accumulate_parameter_gradients,
-                Matrix* input_gradient);
+  // Backpropagates dL/d(output) through the pass recorded in `cache`. Adds dL/d(parameters) to
+  // `parameter_gradients` when it is not null (the network's own gradients(), or a buffer of their
+  // shape, so that threads can backpropagate parts of one batch at once); writes dL/d(input) when
+  // `input_gradient` is not null. Skipping either saves its matrix products.
+  void backward(const Eigen::Ref<const Matrix>& output_gradient, Cache& cache, Gradients* parameter_gradients,
+                Matrix* input_gradient) const;
 
-  void zero_gradients();
+  // The gradients Adam steps on.
+  Gradients& gradients() { return gradients_; }
+  const Gradients& gradients() const { return gradients_; }
+  void zero_gradients() { gradients_.set_zero(); }
 
-  // Parameters and their gradients, layer by layer (weight, bias).
+  // Parameters, layer by layer (weight, bias).
   std::vector<Matrix>& weights() { return weights_; }
   std::vector<Vector>& biases() { return biases_; }
   const std::vector<Matrix>& weights() const { return weights_; }
   const std::vector<Vector>& biases() const { return biases_; }
-  std::vector<Matrix>& weight_gradients() { return weight_gradients_; }
-  std::vector<Vector>& bias_gradients() { return bias_gradients_; }
   std::int64_t parameter_count() const;
 
   // target = polyak * target + (1 - polyak) * this, parameter by parameter.
@@ -71,8 +81,9 @@ class Mlp {
 
  private:
   std::vector<int> sizes_;
-  std::vector<Matrix> weights_, weight_gradients_;
-  std::vector<Vector> biases_, bias_gradients_;
+  std::vector<Matrix> weights_;
+  std::vector<Vector> biases_;
+  Gradients gradients_;
 };
 
 // Adam (Kingma and Ba) over one network's parameters.

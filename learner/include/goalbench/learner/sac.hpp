@@ -32,8 +32,9 @@ struct SacOptions {
   bool clip_target = true;  // TD targets clipped to [-1 / (1 - gamma), 0], the sparse reward's range
   double log_std_min = -5.0, log_std_max = 2.0;
   Init init = Init::Xavier;
-  // The twin critics' passes run on two threads (the same numbers as on one).
-  bool parallel_critics = true;
+  // An update computes its batch in two halves; with parallel_update they run on two threads
+  // (the same numbers as on one).
+  bool parallel_update = true;
 };
 
 struct SacDimensions {
@@ -126,9 +127,28 @@ class Sac {
   static void draw_noise(Matrix& noise, Eigen::Index rows, Eigen::Index cols, std::mt19937_64& rng);
   // The action and log-probability for the noise already in `out`.
   void squash(const Matrix& actor_output, PolicySample& out) const;
-  // The actor step's loss at the noise in `p` (its gradient into the actor when `gradient`).
-  double actor_loss(const Matrix& actor_in, PolicySample& p, bool gradient);
-  // Runs the two critics' halves of a step, in parallel when parallel_critics.
+  // One half of an update's batch: columns [begin, begin + size), with the scratch and the
+  // gradients of its passes.
+  struct Shard {
+    Eigen::Index begin = 0, size = 0;
+    Matrix critic_in_next, critic_in_policy, input_gradient_1, input_gradient_2;
+    Eigen::RowVectorXf target;
+    Mlp<float>::Cache actor_next_cache, q1_target_cache, q2_target_cache, q1_cache, q2_cache, actor_cache,
+        q1_policy_cache, q2_policy_cache;
+    PolicySample next_sample, sample;
+    Mlp<float>::Gradients q1_gradients, q2_gradients, actor_gradients;
+    double squared_error_1 = 0, squared_error_2 = 0, actor_loss = 0, log_prob = 0;  // sums over its columns
+  };
+  // Runs f on both halves of a batch of `batch_size`, on two threads when parallel_update.
+  void on_shards(Eigen::Index batch_size, const std::function<void(Shard&)>& f);
+  // The critic step's TD targets, errors and gradients on one half (reads the networks only).
+  void critic_shard(const TransitionBatch& batch, float alpha, Shard& h) const;
+  // The actor step's loss terms on one half at the given noise, and its gradients when `gradient`.
+  void actor_shard(const Matrix& actor_in, const Matrix& noise, float alpha, bool gradient, Shard& h) const;
+  // The actor's loss on a whole batch; with `gradient`, its gradient is left in actor_.gradients().
+  // Returns mean(alpha log pi - min Q) and writes mean(log pi).
+  double actor_loss(const Matrix& actor_in, const Matrix& noise, bool gradient, double* mean_log_prob);
+  // Runs two independent pieces of work, in parallel when parallel_update.
   void both(const std::function<void()>& first, const std::function<void()>& second);
   Eigen::VectorXf min_q(ValueSource source, const Matrix& critic_in) const;
 
@@ -144,10 +164,8 @@ class Sac {
 
   // Scratch of update(), kept to avoid allocating per step.
   struct UpdateScratch {
-    Matrix actor_in, actor_in_next, critic_in, critic_in_next, critic_in_policy, input_gradient_1, input_gradient_2;
-    Mlp<float>::Cache actor_cache, actor_next_cache, q1_cache, q2_cache, q1_target_cache, q2_target_cache,
-        q1_policy_cache, q2_policy_cache;
-    PolicySample next_sample, sample;
+    Matrix actor_in, actor_in_next, critic_in, next_noise, noise;
+    Shard shards[2];
   } scratch_;
 };
 
