@@ -12,6 +12,7 @@
 
 #include <BulletCollision/BroadphaseCollision/btSimpleBroadphase.h>
 #include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
 #include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
 #include <BulletCollision/CollisionDispatch/btManifoldResult.h>
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
@@ -75,6 +76,26 @@ btScalar larger_rolling(const btCollisionObject* a, const btCollisionObject* b) 
 }
 btScalar larger_spinning(const btCollisionObject* a, const btCollisionObject* b) {
   return frictionless_pair(a, b) ? 0 : std::max(a->getSpinningFriction(), b->getSpinningFriction());
+}
+
+// MuJoCo's pyramidal cone bounds the sliding friction by |f . t1| + |f . t2| <= mu N, with t1, t2
+// the tangent axes of MuJoCo's contact frame (mju_makeFrame: t1 from world y, or from z when the
+// normal is near y; t2 = n x t1). Two friction rows along (t1 +- t2) / sqrt(2), each bounded by
+// mu N / sqrt(2), bound exactly that square. Bullet's multibody solver sets its own directions on
+// link contacts (a circular cone), so only contacts between bodies take the pyramid.
+bool pyramid_friction(btManifoldPoint& cp, const btCollisionObjectWrapper* a, int, int, const btCollisionObjectWrapper* b,
+                      int, int) {
+  if (btMultiBodyLinkCollider::upcast(a->getCollisionObject()) || btMultiBodyLinkCollider::upcast(b->getCollisionObject()))
+    return false;
+  const btVector3& n = cp.m_normalWorldOnB;
+  btVector3 t1 = std::abs(n.y()) < 0.5 ? btVector3(0, 1, 0) : btVector3(0, 0, 1);
+  t1 = (t1 - n * n.dot(t1)).normalized();
+  const btVector3 t2 = n.cross(t1);
+  cp.m_lateralFrictionDir1 = (t1 + t2) * SIMDSQRT12;
+  cp.m_lateralFrictionDir2 = (t1 - t2) * SIMDSQRT12;
+  cp.m_combinedFriction *= SIMDSQRT12;
+  cp.m_contactPointFlags |= BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
+  return true;
 }
 
 // Revolute joints whose armature is large enough to carry their damping and dry friction
@@ -336,6 +357,7 @@ BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
   gCalculateCombinedFrictionCallback = &larger_friction;
   gCalculateCombinedRollingFrictionCallback = &larger_rolling;
   gCalculateCombinedSpinningFrictionCallback = &larger_spinning;
+  gContactAddedCallback = &pyramid_friction;  // for the objects that ask for it: see build_body
 
   configuration_ = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher_ = std::make_unique<PairDispatcher>(configuration_.get());
@@ -352,6 +374,9 @@ BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
   // Our rows start from their last impulses (within one step() call: drop_contact_caches() clears
   // them), so few iterations converge.
   info.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
+  // The pyramid's fixed friction directions (pyramid_friction), kept by the solver. The world
+  // already solves two friction directions per contact.
+  if (scene_.friction_cone == FrictionCone::Pyramidal) info.m_solverMode |= SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
   // MuJoCo's contacts are soft: regularised by (1 - d) / d of the contact impedance d, so a body
   // pressed hard on a surface sinks a little and still creeps where a force pulls it (the gripper
   // settling on the table). Bullet regularises impulses where MuJoCo regularises accelerations
@@ -649,6 +674,8 @@ void BulletWorld::build_body(int index) {
     data.body->setDamping(lin, ang);
     data.body->setSleepingThresholds(0, 0);
   }
+  if (scene_.friction_cone == FrictionCone::Pyramidal)
+    data.body->setCollisionFlags(data.body->getCollisionFlags() | btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
   world_->addRigidBody(data.body.get());
   if (desc.collision.empty()) data.body->setCollisionFlags(data.body->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
   bodies_.push_back(std::move(data));

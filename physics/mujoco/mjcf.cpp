@@ -361,7 +361,8 @@ CompiledMjcf Writer::run() {
   std::ostringstream xml;
   xml << "<mujoco model=\"goalbench\">\n"
       << "  <compiler angle=\"radian\" inertiafromgeom=\"false\" autolimits=\"true\"/>\n"
-      << "  <option" << attr("timestep", num(s.timestep)) << attr("gravity", vec(s.gravity)) << "/>\n";
+      << "  <option" << attr("timestep", num(s.timestep)) << attr("gravity", vec(s.gravity))
+      << attr("cone", s.friction_cone == FrictionCone::Elliptic ? "elliptic" : "pyramidal") << "/>\n";
   if (!mesh_assets_.empty()) xml << "  <asset>\n" << assets_.str() << "  </asset>\n";
   // No <size>: 2.2.2's fixed buffers of 100 contacts and 500 constraint rows, as the reference models
   // use (mjData's stack grows with njmax squared: 4000 rows would cost 640 MB and 70 ms per world).

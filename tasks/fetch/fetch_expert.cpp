@@ -65,7 +65,8 @@ class PushExpert final : public Policy {
         }
         // Aim at the spot behind the goal, so the object stops on it; correct sideways drift.
         const Vector2d aim = o.desired_goal.head<2>() - dir * kBehind;
-        return toward(grip, Vector3d(aim.x(), aim.y(), object.z()), 0.0, 1.0);
+        // Slower than the approach: on the pyramid's diagonals a pushed block slides on further.
+        return toward(grip, Vector3d(aim.x(), aim.y(), object.z()), 0.0, 0.8);
       }
     }
     return toward(grip, grip, 0.0);
@@ -117,12 +118,12 @@ class PickAndPlaceExpert final : public Policy {
   int closing_ = 0;
 };
 
-// Lines up behind the puck and strikes it once, at the speed that friction brings to rest on the
-// goal: v = sqrt(2 mu g d). The arm reaches only ~0.2 m past the puck's start, so pushing it all
-// the way is not an option; a strike at full speed sends the puck ~0.4 m, nearer goals are reachable.
-// The fingers' flat front faces world +x (the gripper's yaw is not controlled), so a strike at an
-// angle sends the puck nearer to +x than it was aimed: the aim comes from a table of strike angle
-// against the puck's resulting heading, measured on this model (degrees from +x).
+// Lines up behind the puck and strikes it once, with the launch velocity that friction brings to
+// rest on the goal (pyramid_launch_velocity). The arm reaches only ~0.2 m past the puck's start, so
+// pushing it all the way is not an option; a strike at full speed sends the puck ~0.4 m, nearer
+// goals are reachable. The fingers' flat front faces world +x (the gripper's yaw is not controlled),
+// so a strike at an angle sends the puck off nearer to +x than it was aimed: the aim comes from a
+// table of strike angle against the puck's launch heading, measured on this model (degrees from +x).
 double strike_angle(double heading_degrees) {
   static constexpr std::array<std::array<double, 2>, 21> kHeadingToStrike = {{
       {-68.1, -60}, {-60.3, -55}, {-51.3, -50}, {-43.8, -45}, {-34.5, -40}, {-27.7, -35}, {-18.8, -30},
@@ -139,6 +140,22 @@ double strike_angle(double heading_degrees) {
   return kHeadingToStrike.back()[1];
 }
 
+// The velocity that leaves a puck at rest `offset` away on a table with MuJoCo's pyramidal friction
+// cone (the reference's, reproduced on every backend), its contact frame's axes world x and y:
+// friction decelerates only the larger velocity component, by `deceleration`, until the two are
+// equal, then both by half of it. From v = (u, w), u >= w >= 0, the puck travels
+// ((u^2 + w^2) / 2a, u w / a); inverted here.
+Vector2d pyramid_launch_velocity(const Vector2d& offset, double deceleration) {
+  const bool swapped = std::abs(offset.y()) > std::abs(offset.x());
+  const double major = std::abs(swapped ? offset.y() : offset.x()), minor = std::abs(swapped ? offset.x() : offset.y());
+  if (major == 0) return Vector2d::Zero();
+  const double q = minor / major;                                   // = 2 r / (1 + r^2), r = w / u
+  const double r = q > 0 ? (1 - std::sqrt(1 - q * q)) / q : 0.0;
+  const double u = std::sqrt(2 * deceleration * major / (1 + r * r)), w = r * u;
+  const double along_x = swapped ? w : u, along_y = swapped ? u : w;
+  return {std::copysign(along_x, offset.x()), std::copysign(along_y, offset.y())};
+}
+
 class SlideExpert final : public Policy {
  public:
   void reset(std::uint64_t) override {
@@ -149,12 +166,12 @@ class SlideExpert final : public Policy {
   Vector act(const Observation& o) override {
     const Vector3d grip = grip_of(o), object = object_of(o);
     if (phase_ == Phase::Approach || phase_ == Phase::Lower) {
-      const Vector2d to_goal = o.desired_goal.head<2>() - object.head<2>();
-      const double heading = std::atan2(to_goal.y(), to_goal.x()) * 180 / M_PI;
+      const Vector2d launch = pyramid_launch_velocity(o.desired_goal.head<2>() - object.head<2>(), kDeceleration);
+      const double heading = std::atan2(launch.y(), launch.x()) * 180 / M_PI;
       const double aim = strike_angle(heading) * M_PI / 180;
       dir_ = Vector2d(std::cos(aim), std::sin(aim));
       // The puck leaves at about kKick times the commanded speed (measured on this model).
-      action_ = std::clamp(std::sqrt(2 * kDeceleration * to_goal.norm()) / kKick, 0.05, 1.0);
+      action_ = std::clamp(launch.norm() / kKick, 0.05, 1.0);
     }
     const Vector2d behind = object.head<2>() - dir_ * kBehind;
     const double off_line = (grip.head<2>() - behind).norm();
@@ -188,7 +205,7 @@ class SlideExpert final : public Policy {
  private:
   enum class Phase { Approach, Lower, Strike, Retreat };
   static constexpr double kBehind = 0.05;
-  static constexpr double kDeceleration = 1.0;  // m/s^2: friction 0.1 on the puck, as measured
+  static constexpr double kDeceleration = 1.0;  // m/s^2 along an axis: friction 0.1 on the puck, as measured
   static constexpr double kKick = 0.9;          // puck speed (m/s) per unit of strike action
   static constexpr int kStrikeSteps = 6;
   static constexpr double kControlDt = 0.04;  // observed velocities are per control step

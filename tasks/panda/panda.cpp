@@ -154,6 +154,7 @@ physics::Scene PandaEnv::build_scene() const {
   scene.timestep = kTimestep;
   scene.solver_iterations = 10;
   scene.contact_impedance = 0.99;  // pybullet's contacts are hard
+  scene.friction_cone = physics::FrictionCone::Elliptic;  // Bullet's own, as pybullet solves it
 
   physics::Articulation robot = panda_robot();
   robot.name = "panda";

@@ -108,6 +108,33 @@ TEST_P(Physics, EllipsoidRestsOnTheFloorAtItsSemiAxis) {
   }
 }
 
+// A box sent sliding at 1 m/s on a floor, friction 0.1: its deceleration over 0.2 s at a heading.
+double sliding_deceleration(FrictionCone cone, double heading, const std::string& backend) {
+  Scene s;
+  s.friction_cone = cone;
+  s.bodies.push_back(floor_body());
+  s.bodies.push_back(free_box("box", Vec3(0, 0, 0.025), 0.025));
+  for (Body& b : s.bodies) b.collision[0].material.sliding_friction = 0.1;
+  auto world = make_world(s, backend);
+  world->step(250);  // settle
+  const Pose pose = world->frame_pose(FrameRef::of_body(1));
+  world->set_body_state(1, pose, {Vec3(std::cos(heading), std::sin(heading), 0), Vec3::Zero()});
+  world->step(100);
+  return (1 - world->frame_velocity(FrameRef::of_body(1)).linear.norm()) / 0.2;
+}
+
+// MuJoCo's pyramidal cone (the Fetch and hand models') slows a body sliding along the diagonal of
+// its contact frame's axes by mu g / sqrt(2), along an axis by mu g; the elliptic cone by mu g in
+// every direction. Every backend reproduces both.
+TEST_P(Physics, FrictionConeShapesTheSlidingDecelerationByHeading) {
+  const double mu_g = 0.1 * 9.81;
+  EXPECT_NEAR(sliding_deceleration(FrictionCone::Pyramidal, 0.0, GetParam()), mu_g, 0.05);
+  EXPECT_NEAR(sliding_deceleration(FrictionCone::Pyramidal, M_PI / 4, GetParam()), mu_g / std::sqrt(2.0), 0.05);
+  EXPECT_NEAR(sliding_deceleration(FrictionCone::Pyramidal, M_PI / 2, GetParam()), mu_g, 0.05);
+  EXPECT_NEAR(sliding_deceleration(FrictionCone::Elliptic, 0.0, GetParam()), mu_g, 0.05);
+  EXPECT_NEAR(sliding_deceleration(FrictionCone::Elliptic, M_PI / 4, GetParam()), mu_g, 0.05);
+}
+
 TEST_P(Physics, ContactsAreReportedRightAfterARestore) {
   auto world = make_world(drop_scene(), GetParam());
   world->step(500);  // the box rests on the floor

@@ -19,9 +19,9 @@ const std::filesystem::path kReference = GOALBENCH_TEST_REFERENCE_DIR;
 
 // The scripted experts solve the tasks at the rates issue 2 asks on Bullet, where they were tuned
 // (the Slide strike is calibrated on it). On the other backends (issue 8) Push and Slide fall short
-// so far: MuJoCo 0.88 / 0.18, bullet-f32 0.95 / 0.11 measured (Push on MuJoCo: the arm reaches
-// ~2 cm less far, and objects near the far table edge cannot be pushed back from behind). The
-// test holds what they reach there.
+// so far: MuJoCo 0.88 / 0.11, bullet-f32 0.92 / 0.14 measured (Push on MuJoCo: the arm reaches
+// ~2 cm less far, and objects near the far table edge cannot be pushed back from behind; Slide: the
+// strike's kick differs with the contact model). The test holds what they reach there.
 class FetchExperts : public ::testing::TestWithParam<std::string> {
  protected:
   double required(double issue_rate, double elsewhere) const { return GetParam() == "bullet" ? issue_rate : elsewhere; }

@@ -213,12 +213,19 @@ struct Camera {
   double fovy = 45.0;
 };
 
+// MuJoCo's two friction cones. Pyramidal (its default, and the Gymnasium-Robotics models'): the
+// sliding friction lies in the square |f . t1| + |f . t2| <= mu N of the contact frame's tangent
+// axes, so a body sliding along a diagonal of them feels mu N / sqrt(2); elliptic: |f| <= mu N in
+// every direction (Bullet's own cone, and pybullet's).
+enum class FrictionCone { Pyramidal, Elliptic };
+
 struct Scene {
   double timestep = 0.002;
   Vec3 gravity = Vec3(0, 0, -9.81);
   int solver_iterations = 50;
   // MuJoCo's contact impedance d (solimp): contacts are soft, regularised by (1 - d) / d.
   double contact_impedance = 0.95;
+  FrictionCone friction_cone = FrictionCone::Pyramidal;
   std::vector<Articulation> articulations;
   std::vector<Body> bodies;
   std::vector<PositionServo> servos;
