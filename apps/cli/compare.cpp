@@ -3,8 +3,10 @@
 // Per task and backend: env steps per second, the policy's success rate (closed loop on that
 // backend), contacts per step, and the open-loop divergence from the first backend: the first
 // backend's closed-loop actions are replayed on every backend from the same reset seeds, and the
-// achieved goals are compared step by step (the gripper position for Reach, the object position
-// for the object tasks). The first backend replays its own actions too, which checks determinism.
+// achieved goals are compared step by step (the gripper position for Reach, the object's pose for
+// the object tasks), and so are the poses of the scene's moving bodies (the objects): position in
+// metres and orientation in radians, which a 7-D position-and-quaternion goal mixes. The first
+// backend replays its own actions too, which checks determinism.
 #include "commands.hpp"
 
 #include "goalbench/physics/world.hpp"
@@ -86,12 +88,65 @@ std::vector<std::string> unique_labels(const std::vector<std::string>& names) {
   return labels;
 }
 
-// One recorded episode of the first backend: its actions and the achieved goal after reset (index
-// 0) and after each step (index t).
+// The scene's moving bodies: the objects of the object tasks.
+std::vector<int> moving_bodies(const physics::Scene& scene) {
+  std::vector<int> ids;
+  for (std::size_t i = 0; i < scene.bodies.size(); ++i)
+    if (!scene.bodies[i].is_static) ids.push_back(static_cast<int>(i));
+  return ids;
+}
+
+std::vector<physics::Pose> body_poses(const physics::World& world, const std::vector<int>& bodies) {
+  std::vector<physics::Pose> poses;
+  for (int b : bodies) poses.push_back(world.frame_pose(physics::FrameRef::of_body(b)));
+  return poses;
+}
+
+// One recorded episode of the first backend: its actions, and the achieved goal and the moving
+// bodies' poses after reset (index 0) and after each step (index t).
 struct Recording {
   std::vector<tasks::Vector> actions;
   std::vector<tasks::Vector> achieved;
+  std::vector<std::vector<physics::Pose>> objects;
 };
+
+// One distance's statistics over the replayed episodes.
+struct Divergence {
+  std::vector<double> per_step_mean, per_step_max;  // index t: 0 = at reset, t = after step t
+  std::vector<int> per_step_episodes;               // episodes that reach t
+  double mean = 0.0, max = 0.0;                     // over every step t >= 1 of every episode
+  double initial_difference = 0.0;                  // max over episodes at t = 0
+};
+
+// distances[e][t]: episode e, after step t (t = 0: at reset).
+Divergence summarize(const std::vector<std::vector<double>>& distances) {
+  Divergence r;
+  std::size_t length = 0;
+  for (const auto& d : distances) length = std::max(length, d.size());
+  r.per_step_mean.assign(length, 0.0);
+  r.per_step_max.assign(length, 0.0);
+  r.per_step_episodes.assign(length, 0);
+  double sum = 0.0;
+  long long count = 0;
+  for (const auto& d : distances) {
+    for (std::size_t t = 0; t < d.size(); ++t) {
+      r.per_step_mean[t] += d[t];
+      r.per_step_max[t] = std::max(r.per_step_max[t], d[t]);
+      ++r.per_step_episodes[t];
+      if (t == 0) {
+        r.initial_difference = std::max(r.initial_difference, d[t]);
+      } else {
+        sum += d[t];
+        ++count;
+        r.max = std::max(r.max, d[t]);
+      }
+    }
+  }
+  for (std::size_t t = 0; t < length; ++t)
+    if (r.per_step_episodes[t] > 0) r.per_step_mean[t] /= r.per_step_episodes[t];
+  r.mean = count > 0 ? sum / static_cast<double>(count) : 0.0;
+  return r;
+}
 
 struct BackendResult {
   std::string backend;
@@ -101,10 +156,9 @@ struct BackendResult {
   double steps_per_s = 0.0;
   double success_rate = 0.0;
   double contacts_per_step = 0.0;
-  std::vector<double> per_step_mean, per_step_max;  // index t: 0 = at reset, t = after step t
-  std::vector<int> per_step_episodes;               // episodes that reach t
-  double mean = 0.0, max = 0.0;                     // over every step t >= 1 of every episode
-  double initial_difference = 0.0;                  // max over episodes at t = 0
+  Divergence goal;                              // of the achieved goal
+  bool has_objects = false;                     // the scene has moving bodies
+  Divergence object_position, object_rotation;  // the largest over the moving bodies: m, rad
 };
 
 struct TaskResult {
@@ -124,7 +178,11 @@ void closed_loop(tasks::Env& env, tasks::Policy& policy, const CompareOptions& o
     tasks::Observation obs = env.reset(seed);
     policy.reset(seed);
     Recording rec;
-    if (record) rec.achieved.push_back(obs.achieved_goal);
+    const std::vector<int> objects = moving_bodies(env.world().scene());
+    if (record) {
+      rec.achieved.push_back(obs.achieved_goal);
+      rec.objects.push_back(body_poses(env.world(), objects));
+    }
     bool success = false;
     while (true) {
       tasks::Vector action = policy.act(obs);
@@ -138,6 +196,7 @@ void closed_loop(tasks::Env& env, tasks::Policy& policy, const CompareOptions& o
       if (record) {
         rec.actions.push_back(std::move(action));
         rec.achieved.push_back(r.observation.achieved_goal);
+        rec.objects.push_back(body_poses(env.world(), objects));
       }
       obs = std::move(r.observation);
       if (r.terminated || r.truncated) break;
@@ -152,50 +211,52 @@ void closed_loop(tasks::Env& env, tasks::Policy& policy, const CompareOptions& o
   result.contacts_per_step = steps > 0 ? static_cast<double>(contacts) / static_cast<double>(steps) : 0.0;
 }
 
-// Open loop: replays the recorded actions from the same seeds and compares the achieved goals.
+// The largest position (m) and orientation (rad) differences between two sets of body poses.
+std::pair<double, double> pose_differences(const std::vector<physics::Pose>& a, const std::vector<physics::Pose>& b) {
+  double position = 0.0, rotation = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    position = std::max(position, (a[i].position - b[i].position).norm());
+    // Identical orientations are 0 exactly (the product with the conjugate leaves ~1e-17).
+    if (a[i].orientation.coeffs() != b[i].orientation.coeffs())
+      rotation = std::max(rotation, a[i].orientation.angularDistance(b[i].orientation));
+  }
+  return {position, rotation};
+}
+
+// Open loop: replays the recorded actions from the same seeds and compares the achieved goals and
+// the moving bodies' poses.
 void replay(tasks::Env& env, const CompareOptions& o, const std::vector<Recording>& recordings, BackendResult& result) {
   const bool terminate = env.terminate_on_success();
   env.set_terminate_on_success(false);  // every recorded action is replayed
-  std::vector<std::vector<double>> distances;
+  const std::vector<int> objects = moving_bodies(env.world().scene());
+  std::vector<std::vector<double>> goal, position, rotation;
   for (int e = 0; e < o.episodes; ++e) {
     const Recording& rec = recordings[static_cast<std::size_t>(e)];
     const tasks::Observation obs = env.reset(o.seed + static_cast<std::uint64_t>(e));
-    std::vector<double> d{(obs.achieved_goal - rec.achieved[0]).norm()};
+    std::vector<double> g{(obs.achieved_goal - rec.achieved[0]).norm()}, p, r;
+    auto compare_objects = [&](std::size_t t) {
+      const auto [dp, dr] = pose_differences(body_poses(env.world(), objects), rec.objects[t]);
+      p.push_back(dp);
+      r.push_back(dr);
+    };
+    compare_objects(0);
     for (std::size_t t = 0; t < rec.actions.size(); ++t) {
-      const tasks::StepResult r = env.step(rec.actions[t]);
-      d.push_back((r.observation.achieved_goal - rec.achieved[t + 1]).norm());
-      if (r.truncated) break;
+      const tasks::StepResult step = env.step(rec.actions[t]);
+      g.push_back((step.observation.achieved_goal - rec.achieved[t + 1]).norm());
+      compare_objects(t + 1);
+      if (step.truncated) break;
     }
-    distances.push_back(std::move(d));
+    goal.push_back(std::move(g));
+    position.push_back(std::move(p));
+    rotation.push_back(std::move(r));
   }
   env.set_terminate_on_success(terminate);
-
-  std::size_t length = 0;
-  for (const auto& d : distances) length = std::max(length, d.size());
-  result.per_step_mean.assign(length, 0.0);
-  result.per_step_max.assign(length, 0.0);
-  result.per_step_episodes.assign(length, 0);
-  double sum = 0.0;
-  long long count = 0;
-  result.max = 0.0;
-  result.initial_difference = 0.0;
-  for (const auto& d : distances) {
-    for (std::size_t t = 0; t < d.size(); ++t) {
-      result.per_step_mean[t] += d[t];
-      result.per_step_max[t] = std::max(result.per_step_max[t], d[t]);
-      ++result.per_step_episodes[t];
-      if (t == 0) {
-        result.initial_difference = std::max(result.initial_difference, d[t]);
-      } else {
-        sum += d[t];
-        ++count;
-        result.max = std::max(result.max, d[t]);
-      }
-    }
+  result.goal = summarize(goal);
+  result.has_objects = !objects.empty();
+  if (result.has_objects) {
+    result.object_position = summarize(position);
+    result.object_rotation = summarize(rotation);
   }
-  for (std::size_t t = 0; t < length; ++t)
-    if (result.per_step_episodes[t] > 0) result.per_step_mean[t] /= result.per_step_episodes[t];
-  result.mean = count > 0 ? sum / static_cast<double>(count) : 0.0;
 }
 
 TaskResult compare_task(const std::string& id, const std::vector<std::string>& backends,
@@ -223,6 +284,16 @@ nlohmann::ordered_json number(double v) {
   return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
 }
 
+nlohmann::ordered_json divergence_json(const Divergence& d) {
+  return {{"mean", d.mean}, {"max", d.max}, {"per_step_mean", d.per_step_mean}, {"per_step_max", d.per_step_max}};
+}
+
+nlohmann::ordered_json object_divergence_json(const Divergence& d) {
+  nlohmann::ordered_json j = divergence_json(d);
+  j["initial_difference"] = d.initial_difference;
+  return j;
+}
+
 nlohmann::ordered_json to_json(const std::vector<TaskResult>& results, const std::vector<std::string>& backends,
                                const CompareOptions& o) {
   nlohmann::ordered_json j;
@@ -232,9 +303,11 @@ nlohmann::ordered_json to_json(const std::vector<TaskResult>& results, const std
   j["backends"] = backends;
   j["reference_backend"] = backends.front();
   j["divergence_metric"] =
-      "Euclidean distance (m) between the achieved goal on the backend and on the reference backend, replaying the "
+      "Euclidean distance between the achieved goal on the backend and on the reference backend, replaying the "
       "reference's closed-loop actions open loop from the same reset seeds; per_step index t: 0 = at reset, t = "
-      "after step t; mean/max over every step t >= 1; initial_difference = max over episodes at t = 0";
+      "after step t; mean/max over every step t >= 1; initial_difference = max over episodes at t = 0. "
+      "object_divergence (tasks with moving bodies): the same statistics of the largest position difference (m) "
+      "and orientation difference (rad) over the moving bodies";
   j["tasks"] = nlohmann::ordered_json::array();
   for (const TaskResult& t : results) {
     nlohmann::ordered_json jt;
@@ -248,11 +321,12 @@ nlohmann::ordered_json to_json(const std::vector<TaskResult>& results, const std
       jb["env_steps_per_s"] = number(b.steps_per_s);
       jb["success_rate"] = b.success_rate;
       jb["contacts_per_step"] = b.contacts_per_step;
-      jb["divergence"] = {{"mean", b.mean},
-                          {"max", b.max},
-                          {"per_step_mean", b.per_step_mean},
-                          {"per_step_max", b.per_step_max}};
-      jb["initial_difference"] = b.initial_difference;
+      jb["divergence"] = divergence_json(b.goal);
+      jb["initial_difference"] = b.goal.initial_difference;
+      if (b.has_objects) {
+        jb["object_divergence"] = {{"position", object_divergence_json(b.object_position)},
+                                   {"rotation", object_divergence_json(b.object_rotation)}};
+      }
       jt["backends"].push_back(std::move(jb));
     }
     j["tasks"].push_back(std::move(jt));
@@ -275,14 +349,16 @@ std::string metres(double v) {
   return s.str();
 }
 
-const std::vector<std::string> kHeader = {"backend",  "steps/s",  "success",     "contacts/step",
-                                          "div mean", "div max", "initial diff"};
+const std::vector<std::string> kHeader = {"backend",  "steps/s", "success",      "contacts/step", "div mean",
+                                          "div max",  "initial diff", "obj pos mean", "obj rot mean"};
 
 std::vector<std::vector<std::string>> table_rows(const TaskResult& t) {
   std::vector<std::vector<std::string>> rows;
   for (const BackendResult& b : t.backends)
     rows.push_back({b.label + (b.reference ? " (ref)" : ""), fixed(b.steps_per_s, 0), fixed(b.success_rate, 2),
-                    fixed(b.contacts_per_step, 2), metres(b.mean), metres(b.max), metres(b.initial_difference)});
+                    fixed(b.contacts_per_step, 2), metres(b.goal.mean), metres(b.goal.max),
+                    metres(b.goal.initial_difference), b.has_objects ? metres(b.object_position.mean) : "-",
+                    b.has_objects ? metres(b.object_rotation.mean) : "-"});
   return rows;
 }
 
@@ -294,10 +370,11 @@ std::string summary_line(const CompareOptions& o, const std::vector<std::string>
 
 const char* kNotes =
     "steps/s: env step() calls only. success: is_success of the last step, the policy closed loop on that\n"
-    "backend. div: distance (m) between the achieved goals (gripper for Reach, object otherwise) on that\n"
+    "backend. div: distance between the achieved goals (gripper for Reach, object otherwise) on that\n"
     "backend and on the reference (ref) backend, replaying the reference's actions open loop from the same\n"
     "reset seeds; mean and max over all steps of all episodes (the reference's own replay checks\n"
-    "determinism). initial diff: at reset, max over episodes.\n";
+    "determinism). initial diff: at reset, max over episodes. obj pos / obj rot: the same replay's largest\n"
+    "position (m) and orientation (rad) difference over the scene's moving bodies, mean over all steps.\n";
 
 void print_text(std::ostream& out, const std::vector<TaskResult>& results, const CompareOptions& o,
                 const std::vector<std::string>& backends) {
@@ -337,14 +414,14 @@ std::string divergence_csv(const TaskResult& t) {
   std::size_t length = 0;
   for (const BackendResult& b : t.backends) {
     csv << ',' << b.label << "_mean," << b.label << "_max";
-    length = std::max(length, b.per_step_mean.size());
+    length = std::max(length, b.goal.per_step_mean.size());
   }
   csv << '\n';
   for (std::size_t i = 0; i < length; ++i) {
     csv << i;
     for (const BackendResult& b : t.backends) {
-      if (i < b.per_step_mean.size() && b.per_step_episodes[i] > 0) {
-        csv << ',' << b.per_step_mean[i] << ',' << b.per_step_max[i];
+      if (i < b.goal.per_step_mean.size() && b.goal.per_step_episodes[i] > 0) {
+        csv << ',' << b.goal.per_step_mean[i] << ',' << b.goal.per_step_max[i];
       } else {
         csv << ",,";
       }

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -194,6 +195,36 @@ TEST(Compare, BulletAndMujocoStartFromTheSameReachState) {
   EXPECT_EQ(backends[1].at("backend"), "mujoco");
   EXPECT_LT(backends[1].at("initial_difference").get<double>(), 0.005);
   EXPECT_GE(backends[1].at("divergence").at("max").get<double>(), backends[1].at("divergence").at("mean").get<double>());
+}
+
+// The object tasks also compare the objects' poses, position in metres and orientation in
+// radians apart: zero for a backend against itself, and for the block in the hand, where the 7-D
+// goal mixes the two, separate and within their ranges against another engine.
+TEST(Compare, ObjectTasksCompareTheObjectsPoseInMetresAndRadians) {
+  const Result self = run({"compare", "--task", "FetchPush-v1", "--backends", "bullet,bullet", "--episodes", "1", "--json"});
+  ASSERT_EQ(self.code, 0) << self.err;
+  const auto same = nlohmann::json::parse(self.out);
+  for (const auto& b : same.at("tasks").at(0).at("backends")) {
+    const auto& o = b.at("object_divergence");
+    EXPECT_EQ(o.at("position").at("max").get<double>(), 0.0);
+    EXPECT_EQ(o.at("rotation").at("max").get<double>(), 0.0);
+    EXPECT_EQ(o.at("position").at("per_step_mean").size(), 51u);
+  }
+  const Result reach = run(with(kReachTwice, {"--json"}));
+  ASSERT_EQ(reach.code, 0) << reach.err;
+  EXPECT_FALSE(nlohmann::json::parse(reach.out)["tasks"][0]["backends"][1].contains("object_divergence"));
+
+  if (!has_backend("mujoco")) GTEST_SKIP() << "no mujoco backend in this build";
+  const Result hand = run({"compare", "--task", "HandManipulateBlock-v0", "--backends", "bullet,mujoco", "--episodes", "1",
+                           "--policy", "zero", "--json"});
+  ASSERT_EQ(hand.code, 0) << hand.err;
+  const auto j = nlohmann::json::parse(hand.out);
+  const auto& o = j.at("tasks").at(0).at("backends").at(1).at("object_divergence");
+  const double position = o.at("position").at("mean").get<double>(), rotation = o.at("rotation").at("mean").get<double>();
+  EXPECT_GT(position, 0.0);
+  EXPECT_LT(position, 0.1);  // the block stays in the palm on both engines
+  EXPECT_GT(rotation, 0.0);
+  EXPECT_LE(o.at("rotation").at("max").get<double>(), M_PI);
 }
 
 }  // namespace
