@@ -186,11 +186,14 @@ physics::Scene PandaEnv::build_scene() const {
   // two (0.02). Our contacts take the larger of two materials, so Slide's table and puck are 0.02.
   const bool slide = config_.task == PandaTask::Slide;
   const double table_friction = slide ? 0.02 : 0.5;
+  // panda-gym's ground is a 2 cm box whose top is at z = -0.4. Here it is the half-space below that
+  // top, drawn 6 m square: a puck that falls off the table lands the same on hard contacts, and on
+  // MuJoCo's soft ones it cannot sink through a thin box and be thrown out of it.
   Body ground;
   ground.name = "ground";
   ground.is_static = true;
-  ground.pose.position = Vec3(0, 0, -0.41);
-  ground.collision.push_back(make_shape(ShapeType::Box, Vec3(3, 3, 0.01), 0.5, {0.15f, 0.15f, 0.15f, 1.0f}, "ground"));
+  ground.pose.position = Vec3(0, 0, -0.4);
+  ground.collision.push_back(make_shape(ShapeType::Plane, Vec3(3, 3, 0), 0.5, {0.15f, 0.15f, 0.15f, 1.0f}, "ground"));
   ground.visual = ground.collision;
   scene.bodies.push_back(ground);
   Body table;

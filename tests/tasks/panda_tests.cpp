@@ -132,7 +132,7 @@ TEST(PandaTasks, NeutralPoseAndScene) {
   const auto& table = scene.bodies[scene.body_index("table")];
   EXPECT_EQ(table.pose.position, Vec3(-0.3, 0, -0.2));
   EXPECT_EQ(table.collision[0].size, Vec3(0.55, 0.35, 0.2));
-  EXPECT_NEAR(scene.bodies[scene.body_index("ground")].pose.position.z() + 0.01, -0.4, 1e-12);
+  EXPECT_NEAR(scene.bodies[scene.body_index("ground")].pose.position.z(), -0.4, 1e-12);
   EXPECT_EQ(scene.articulations[0].base_pose.position, Vec3(-0.6, 0, 0));
   ASSERT_EQ(scene.servos.size(), 9u);
   const std::array<double, 9> forces = {87, 87, 87, 87, 12, 120, 120, 170, 170};
