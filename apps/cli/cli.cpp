@@ -38,7 +38,7 @@ std::string command_path(const CLI::App& app) {
 
 int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   try {
-    CLI::App app{"goalbench: goal-conditioned RL tasks on Bullet (Fetch), with a MuJoCo reference.", "goalbench"};
+    CLI::App app{"goalbench: goal-conditioned RL on Bullet: the Fetch, Shadow-hand, Panda and maze tasks, SAC with HER, goal curricula, off-screen video, and a MuJoCo backend to compare with.", "goalbench"};
     app.require_subcommand(1);
     app.footer("Run 'goalbench <command> --help' for the options of a command.");
 
