@@ -281,7 +281,8 @@ TrainOptions train_options_from_json(const nlohmann::json& j) {
   const auto init = field<std::string>(sac, "init", sw);
   if (init != "xavier" && init != "he") throw std::runtime_error(sw + ": field 'init' is '" + init + "', expected xavier or he");
   o.sac.init = init == "xavier" ? Init::Xavier : Init::He;
-  o.sac.parallel_update = field<bool>(sac, "parallel_update", sw);
+  // Run directories written before the update split its batch name the option parallel_critics.
+  o.sac.parallel_update = field<bool>(sac, sac.contains("parallel_update") ? "parallel_update" : "parallel_critics", sw);
   return o;
 }
 

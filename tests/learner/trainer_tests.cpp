@@ -86,6 +86,18 @@ TEST(Trainer, WritesTheRunDirectory) {
     EXPECT_EQ(f.path().string().find(".tmp"), std::string::npos) << f.path();
 }
 
+// A configuration written before the update split its batch (the option then named
+// parallel_critics) still reads, so old run directories plot, evaluate and resume.
+TEST(Trainer, ReadsTheConfigurationOfEarlierRuns) {
+  nlohmann::json j = to_json(small_run(200));
+  auto& sac = j.at("sac");
+  sac["parallel_critics"] = false;
+  sac.erase("parallel_update");
+  EXPECT_FALSE(train_options_from_json(j).sac.parallel_update);
+  sac.erase("parallel_critics");
+  EXPECT_THROW(train_options_from_json(j), std::runtime_error);
+}
+
 TEST(Trainer, SameSeedGivesTheSameMetrics) {
   const std::string a = fresh_dir("same_a"), b = fresh_dir("same_b");
   Trainer(small_run(400), a).run();
