@@ -176,8 +176,12 @@ int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
         ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 34));
     CLI::Option* gamma_opt = train->add_option("--gamma", t.sac.gamma, "Discount (default 1 - 1/episode length)")
                                  ->check(CLI::Range(0.0, 0.9999999));
-    train->add_option("--polyak", t.sac.polyak, "Target <- polyak target + (1 - polyak) online, once per cycle (default 0.95)")
+    train->add_option("--polyak", t.sac.polyak, "Target <- polyak target + (1 - polyak) online, at each target update (default 0.95)")
         ->check(CLI::Range(0.0, 0.9999999));
+    train->add_option("--target-update-every", t.target_update_every,
+                      "Gradient updates between target updates; 0: one per cycle, after its updates (default 0, the HER "
+                      "baselines; 1 is Stable-Baselines' SAC)")
+        ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
     train->add_option("--lr", t.sac.critic_learning_rate, "Adam learning rate of the critics (default 1e-3)")->check(CLI::PositiveNumber);
     train->add_option("--actor-lr", t.sac.actor_learning_rate, "Adam learning rate of the actor (default 1e-3)")->check(CLI::PositiveNumber);
     train->add_option("--hidden", t.sac.hidden, "Hidden layer sizes (default 256 256 256)")->expected(1, 16)->check(CLI::Range(1, 1 << 16));

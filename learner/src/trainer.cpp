@@ -1,6 +1,7 @@
 // The training loop, in cycles as the HER baselines run it: every environment plays one episode
 // (in parallel threads), the episodes go into the replay buffer and the normalisers, then
-// updates_per_step x (steps collected) gradient updates, then one Polyak step of the targets.
+// updates_per_step x (steps collected) gradient updates, then one Polyak step of the targets (or
+// one every target_update_every updates).
 // Evaluations fall on cycle boundaries, each followed by a checkpoint.
 #include "goalbench/learner/trainer.hpp"
 
@@ -225,6 +226,7 @@ nlohmann::json to_json(const TrainOptions& o) {
           {"seed", o.seed},
           {"envs", o.envs},
           {"updates_per_step", o.updates_per_step},
+          {"target_update_every", o.target_update_every},
           {"batch_size", o.batch_size},
           {"buffer_capacity", o.buffer_capacity},
           {"eval_every", o.eval_every},
@@ -250,6 +252,8 @@ TrainOptions train_options_from_json(const nlohmann::json& j) {
   o.envs = field<int>(j, "envs", where);
   o.updates_per_step = field<double>(j, "updates_per_step", where);
   o.batch_size = field<int>(j, "batch_size", where);
+  // Run directories written before the option existed updated their targets once per cycle.
+  if (j.contains("target_update_every")) o.target_update_every = field<std::int64_t>(j, "target_update_every", where);
   o.buffer_capacity = field<std::int64_t>(j, "buffer_capacity", where);
   o.eval_every = field<std::int64_t>(j, "eval_every", where);
   o.eval_episodes = field<int>(j, "eval_episodes", where);
@@ -316,6 +320,7 @@ Trainer::Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFa
   if (o.steps <= 0) throw std::invalid_argument("--steps must be positive");
   if (o.envs <= 0) throw std::invalid_argument("--envs must be positive");
   if (!(o.updates_per_step >= 0) || !std::isfinite(o.updates_per_step)) throw std::invalid_argument("--updates-per-step must be >= 0");
+  if (o.target_update_every < 0) throw std::invalid_argument("--target-update-every must be >= 0");
   if (o.batch_size <= 0) throw std::invalid_argument("--batch-size must be positive");
   if (o.eval_every <= 0) throw std::invalid_argument("--eval-every must be positive");
   if (o.eval_episodes <= 0) throw std::invalid_argument("--eval-episodes must be positive");
@@ -464,9 +469,11 @@ void Trainer::run(std::ostream* progress, bool live) {
         loss_critic_ += s.critic_loss;
         loss_actor_ += s.actor_loss;
         ++loss_count_;
+        if (options_.target_update_every > 0 && (updates_ + u + 1) % options_.target_update_every == 0)
+          agent_->update_targets();
       }
       updates_ += n;
-      agent_->update_targets();
+      if (options_.target_update_every == 0) agent_->update_targets();
       if (selector_) selector_->after_updates(*buffer_, n, sample_rng_, *reward_env_, terminate_on_success_);
     }
     show(false);

@@ -96,6 +96,33 @@ TEST(Trainer, ReadsTheConfigurationOfEarlierRuns) {
   EXPECT_FALSE(train_options_from_json(j).sac.parallel_update);
   sac.erase("parallel_critics");
   EXPECT_THROW(train_options_from_json(j), std::runtime_error);
+  // Before target_update_every existed, targets were updated once per cycle.
+  j.at("sac")["parallel_update"] = true;
+  j.erase("target_update_every");
+  EXPECT_EQ(train_options_from_json(j).target_update_every, 0);
+}
+
+// With polyak 0 a target update copies the online critics, so the two value functions agree
+// exactly when the run's last update was followed by a target update: every N updates, or at the
+// end of each cycle when N = 0. Two cycles of 40 updates (80 in all) here.
+TEST(Trainer, TargetsAreUpdatedEveryNUpdatesOrOncePerCycle) {
+  auto targets_match_online = [](std::int64_t every) {
+    TrainOptions o = small_run(200);
+    o.sac.polyak = 0;
+    o.target_update_every = every;
+    Trainer t(o, fresh_dir("target_every_" + std::to_string(every)));
+    t.run();
+    EXPECT_EQ(t.agent().options().polyak, 0);
+    const auto& dims = t.agent().dimensions();
+    const RowMatrix obs = RowMatrix::Random(16, dims.observation), goals = RowMatrix::Random(16, dims.goal);
+    const Eigen::VectorXf online = t.agent().value(obs, goals, ValueSource::Online);
+    const Eigen::VectorXf target = t.agent().value(obs, goals, ValueSource::Target);
+    return (online - target).cwiseAbs().maxCoeff() == 0.0f;
+  };
+  EXPECT_TRUE(targets_match_online(0));
+  EXPECT_TRUE(targets_match_online(1));
+  EXPECT_TRUE(targets_match_online(8));
+  EXPECT_FALSE(targets_match_online(7));  // updates 78-80 came after the last target update (77)
 }
 
 TEST(Trainer, SameSeedGivesTheSameMetrics) {

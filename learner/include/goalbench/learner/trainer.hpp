@@ -34,6 +34,9 @@ struct TrainOptions {
   int envs = 2;                     // environments collecting in parallel threads, one episode each per cycle
   double updates_per_step = 0.4;    // gradient updates per environment step (the HER baselines: 40 per 100)
   int batch_size = 256;
+  // Gradient updates between Polyak steps of the target critics; 0: one step per cycle, after its
+  // updates (the HER baselines). 1 with polyak 0.95 is Stable-Baselines' SAC (tau 0.05 every update).
+  std::int64_t target_update_every = 0;
   std::int64_t buffer_capacity = 1000000;
   std::int64_t eval_every = 2000;   // environment steps between evaluations
   int eval_episodes = 20;
