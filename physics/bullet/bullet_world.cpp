@@ -32,6 +32,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <unordered_map>
 
 // The same code builds against Debian's float64 Bullet (the "bullet" backend, linked in) and its
 // float build (the "bullet-f32" backend, a plugin loaded apart so the two Bullets never meet).
@@ -49,7 +50,6 @@ namespace {
 using bullet::JointDrivesConstraint;
 using bullet::SoftWeldConstraint;
 
-constexpr double kContactCfmPerRegulariser = 0.0148;
 
 // Collision margin of every shape: small, as MuJoCo's geom margin of 1 mm, so that boxes keep
 // their corners and hulls do not grow.
@@ -78,15 +78,38 @@ btScalar larger_spinning(const btCollisionObject* a, const btCollisionObject* b)
   return frictionless_pair(a, b) ? 0 : std::max(a->getSpinningFriction(), b->getSpinningFriction());
 }
 
-// MuJoCo's pyramidal cone bounds the sliding friction by |f . t1| + |f . t2| <= mu N, with t1, t2
-// the tangent axes of MuJoCo's contact frame (mju_makeFrame: t1 from world y, or from z when the
-// normal is near y; t2 = n x t1). Two friction rows along (t1 +- t2) / sqrt(2), each bounded by
-// mu N / sqrt(2), bound exactly that square. Bullet's multibody solver sets its own directions on
-// link contacts (a circular cone), so only contacts between bodies take the pyramid.
-bool pyramid_friction(btManifoldPoint& cp, const btCollisionObjectWrapper* a, int, int, const btCollisionObjectWrapper* b,
-                      int, int) {
-  if (btMultiBodyLinkCollider::upcast(a->getCollisionObject()) || btMultiBodyLinkCollider::upcast(b->getCollisionObject()))
-    return false;
+// MuJoCo's contacts are soft: regularised by (1 - d) / d of the impedance d, pulled back on the time
+// scale tc, so a body pressed on a surface sinks ~ g tc^2 (1 - d) / d and creeps where a force pulls
+// it (the Fetch gripper settling on the table). Bullet regularises impulses by a CFM where MuJoCo
+// regularises accelerations against a diagonal approximation of the inverse inertia, so the CFM
+// follows that compliance with one constant, measured on the Fetch gripper pressed on the table
+// (it sinks and creeps as the reference's does). As the CFM is absolute where MuJoCo's
+// regulariser scales with the inverse inertia, much lighter or heavier parts than the gripper
+// behave less alike.
+constexpr double kContactCfmPerCompliance = 0.0086;
+double contact_cfm(const ContactSoftness& c) {
+  const double d = c.impedance_max;
+  const double scale = c.time_constant * c.damping_ratio / 0.02;
+  return kContactCfmPerCompliance * (1 - d) / d * scale * scale;
+}
+
+bool is_link(const btCollisionObject* o) { return btMultiBodyLinkCollider::upcast(o) != nullptr; }
+const ContactSoftness& softness_of(const btCollisionObject* o);
+bool pyramidal_world(const btCollisionObject* o);
+
+// Every new contact point takes the CFM of its pair's softness. MuJoCo's pyramidal cone bounds the
+// sliding friction by |f . t1| + |f . t2| <= mu N, with t1, t2 the tangent axes of MuJoCo's contact
+// frame (mju_makeFrame: t1 from world y, or from z when the normal is near y; t2 = n x t1). Two
+// friction rows along (t1 +- t2) / sqrt(2), each bounded by mu N / sqrt(2), bound exactly that
+// square. Bullet's multibody solver sets its own directions on link contacts (a circular cone), so
+// only contacts between bodies of a pyramidal scene take it.
+bool contact_added(btManifoldPoint& cp, const btCollisionObjectWrapper* aw, int, int, const btCollisionObjectWrapper* bw,
+                   int, int) {
+  const btCollisionObject* a = aw->getCollisionObject();
+  const btCollisionObject* b = bw->getCollisionObject();
+  cp.m_contactCFM = contact_cfm(mix(softness_of(a), softness_of(b)));
+  cp.m_contactPointFlags |= BT_CONTACT_FLAG_HAS_CONTACT_CFM;
+  if (is_link(a) || is_link(b) || !pyramidal_world(a)) return true;
   const btVector3& n = cp.m_normalWorldOnB;
   btVector3 t1 = std::abs(n.y()) < 0.5 ? btVector3(0, 1, 0) : btVector3(0, 0, 1);
   t1 = (t1 - n * n.dot(t1)).normalized();
@@ -178,6 +201,7 @@ struct Gathered {
   std::vector<std::pair<const Shape*, Pose>> shapes;  // shape and its pose in the owner's frame
   Material material;
   bool has_material = false;
+  bool mixed_softness = false;  // shapes of differing contact softness, which one Bullet object cannot carry
 
   void add_shapes(const std::vector<Shape>& list, const Pose& frame) {
     for (const Shape& s : list) {
@@ -192,6 +216,7 @@ struct Gathered {
         material.rolling_friction = std::max(material.rolling_friction, m.rolling_friction);
         material.restitution = std::max(material.restitution, m.restitution);
         material.contact_dims = std::max(material.contact_dims, m.contact_dims);
+        mixed_softness = mixed_softness || !(m.softness == material.softness);
       }
     }
   }
@@ -260,6 +285,7 @@ class BulletWorld final : public World {
   std::unique_ptr<btMultiBodyConstraintSolver> solver_;
   std::unique_ptr<btMultiBodyDynamicsWorld> world_;
   std::unique_ptr<PairFilter> filter_;
+  std::unordered_map<const btCollisionObject*, ContactSoftness> collider_softness_;  // until filter_ holds it
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<ArticulationData> articulations_;
   std::vector<BodyData> bodies_;
@@ -284,8 +310,10 @@ class BulletWorld final : public World {
   mutable std::vector<btVector3> scratch_omega_, scratch_vel_;
 };
 
-// Pairs the description excludes, and static-with-static, never reach the narrow phase; links of
-// one multibody meet only where the description pairs them or the multibody self-collides.
+// A world's contact rules, which every collider reaches through its user pointer. Pairs the
+// description excludes, and static-with-static, never reach the narrow phase; links of one multibody
+// meet only where the description pairs them or the multibody self-collides. It also keeps each
+// collider's contact softness and the scene's friction cone, for contact_added.
 class PairFilter : public btOverlapFilterCallback {
  public:
   struct Pair {
@@ -293,8 +321,13 @@ class PairFilter : public btOverlapFilterCallback {
     const btCollisionObject* b;
     bool frictionless = false;
   };
-  PairFilter(std::vector<Pair> excluded, std::vector<Pair> included)
-      : excluded_(std::move(excluded)), included_(std::move(included)) {}
+  PairFilter(std::vector<Pair> excluded, std::vector<Pair> included,
+             std::unordered_map<const btCollisionObject*, ContactSoftness> softness, bool pyramidal)
+      : excluded_(std::move(excluded)), included_(std::move(included)), softness_(std::move(softness)),
+        pyramidal_(pyramidal) {}
+
+  const ContactSoftness& softness(const btCollisionObject* o) const { return softness_.at(o); }
+  bool pyramidal() const { return pyramidal_; }
 
   bool needBroadphaseCollision(btBroadphaseProxy* p0, btBroadphaseProxy* p1) const override {
     if (!(p0->m_collisionFilterGroup & p1->m_collisionFilterMask) ||
@@ -329,6 +362,8 @@ class PairFilter : public btOverlapFilterCallback {
     return nullptr;
   }
   std::vector<Pair> excluded_, included_;
+  std::unordered_map<const btCollisionObject*, ContactSoftness> softness_;
+  bool pyramidal_;
 };
 
 // Bullet's dispatcher asks each multibody link whether it collides with another link of its own
@@ -348,16 +383,19 @@ class PairDispatcher final : public btCollisionDispatcher {
 };
 
 // Every collider's user pointer is its world's filter.
+const PairFilter& filter_of(const btCollisionObject* o) { return *static_cast<const PairFilter*>(o->getUserPointer()); }
 bool frictionless_pair(const btCollisionObject* a, const btCollisionObject* b) {
   const auto* filter = static_cast<const PairFilter*>(a->getUserPointer());
   return filter != nullptr && filter->frictionless(a, b);
 }
+const ContactSoftness& softness_of(const btCollisionObject* o) { return filter_of(o).softness(o); }
+bool pyramidal_world(const btCollisionObject* o) { return filter_of(o).pyramidal(); }
 
 BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
   gCalculateCombinedFrictionCallback = &larger_friction;
   gCalculateCombinedRollingFrictionCallback = &larger_rolling;
   gCalculateCombinedSpinningFrictionCallback = &larger_spinning;
-  gContactAddedCallback = &pyramid_friction;  // for the objects that ask for it: see build_body
+  gContactAddedCallback = &contact_added;  // every collider asks for it: see configure_object
 
   configuration_ = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher_ = std::make_unique<PairDispatcher>(configuration_.get());
@@ -377,13 +415,6 @@ BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
   // The pyramid's fixed friction directions (pyramid_friction), kept by the solver. The world
   // already solves two friction directions per contact.
   if (scene_.friction_cone == FrictionCone::Pyramidal) info.m_solverMode |= SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
-  // MuJoCo's contacts are soft: regularised by (1 - d) / d of the contact impedance d, so a body
-  // pressed hard on a surface sinks a little and still creeps where a force pulls it (the gripper
-  // settling on the table). Bullet regularises impulses where MuJoCo regularises accelerations
-  // against a diagonal approximation; kContactCfmPerRegulariser, measured on the Fetch scene, makes a
-  // gripper pressed on a table sink and creep as MuJoCo's does.
-  info.m_globalCfm = kContactCfmPerRegulariser * (1.0 - scene_.contact_impedance) / scene_.contact_impedance;
-  info.m_frictionCFM = info.m_globalCfm;
 
   for (std::size_t i = 0; i < scene_.articulations.size(); ++i) build_articulation(static_cast<int>(i));
   for (std::size_t i = 0; i < scene_.bodies.size(); ++i) build_body(static_cast<int>(i));
@@ -402,7 +433,16 @@ BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
   for (const CollisionPair& p : scene_.collision_pairs)
     included.push_back({collider_of(FrameRef::of_link(p.articulation, p.link_a)),
                         collider_of(FrameRef::of_link(p.articulation, p.link_b)), p.frictionless});
-  filter_ = std::make_unique<PairFilter>(std::move(excluded), std::move(included));
+  // Bullet's multibody solver gives the friction rows of link contacts one CFM per world: the
+  // softest pair's that involves a link (in the task scenes all such pairs are alike).
+  double link_friction_cfm = 0;
+  for (const auto& [x, sx] : collider_softness_)
+    if (is_link(x))
+      for (const auto& [y, sy] : collider_softness_)
+        if (y != x) link_friction_cfm = std::max(link_friction_cfm, contact_cfm(mix(sx, sy)));
+  world_->getSolverInfo().m_frictionCFM = link_friction_cfm;
+  filter_ = std::make_unique<PairFilter>(std::move(excluded), std::move(included), std::move(collider_softness_),
+                                         scene_.friction_cone == FrictionCone::Pyramidal);
   world_->getPairCache()->setOverlapFilterCallback(filter_.get());
   for (auto& a : articulations_)
     for (auto& c : a.colliders) c->setUserPointer(filter_.get());
@@ -473,6 +513,9 @@ btCollisionShape* BulletWorld::make_shape(const Shape& s, const std::string& own
 // One shape as it is when it sits at the Bullet frame; else a compound of all.
 btCollisionShape* BulletWorld::make_owner_shape(const Gathered& g, const Pose& principal, const std::string& owner) {
   if (g.shapes.empty()) return nullptr;
+  if (g.mixed_softness)
+    throw std::invalid_argument("bullet: " + owner + ": shapes of different contact softness in one rigid part are not "
+                                "supported (Bullet takes one per collision object)");
   const Pose to_bullet = principal.inverse();
   if (g.shapes.size() == 1 && g.shapes[0].first->type != ShapeType::Plane) {
     const Pose local = to_bullet * g.shapes[0].second;
@@ -500,6 +543,8 @@ void BulletWorld::configure_object(btCollisionObject* o, const Material& m, Fram
   o->setActivationState(DISABLE_DEACTIVATION);
   o->setUserIndex((ref.kind == FrameRef::Kind::Body ? (1 << 20) : 0) + ref.owner);
   o->setUserIndex2(ref.link);
+  o->setCollisionFlags(o->getCollisionFlags() | btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);  // contact_added
+  collider_softness_[o] = m.softness;
 }
 
 void BulletWorld::build_articulation(int index) {
@@ -674,8 +719,6 @@ void BulletWorld::build_body(int index) {
     data.body->setDamping(lin, ang);
     data.body->setSleepingThresholds(0, 0);
   }
-  if (scene_.friction_cone == FrictionCone::Pyramidal)
-    data.body->setCollisionFlags(data.body->getCollisionFlags() | btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
   world_->addRigidBody(data.body.get());
   if (desc.collision.empty()) data.body->setCollisionFlags(data.body->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
   bodies_.push_back(std::move(data));

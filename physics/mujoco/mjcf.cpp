@@ -86,7 +86,13 @@ class Writer {
   std::ostringstream assets_;
   std::map<std::tuple<const Mesh*, double, double, double>, std::string> mesh_assets_;
   std::set<std::string> has_world_planes_;  // static bodies whose planes are in the worldbody
+  std::map<std::string, ContactSoftness> geom_softness_;  // for explicit pairs, which MuJoCo does not mix
 };
+
+std::string softness_attrs(const ContactSoftness& c) {
+  return attr("solref", nums({c.time_constant, c.damping_ratio})) +
+         attr("solimp", nums({c.impedance_min, c.impedance_max, c.width}));
+}
 
 std::string Writer::inertial(const Inertial& in) const {
   if (in.mass <= 0) return "";
@@ -137,7 +143,6 @@ std::string Writer::mesh_asset(const Shape& s, const std::string& where) {
 void Writer::geoms(std::ostringstream& out, const std::vector<Shape>& shapes, const std::string& owner,
                    const std::string& body, const FrameRef& frame, const std::string& bits,
                    const std::string& indent, std::ostringstream* planes, const Pose* body_pose) {
-  const double d = scene_.contact_impedance;
   int index = 0;
   for (const Shape& s : shapes) {
     ++index;
@@ -167,8 +172,9 @@ void Writer::geoms(std::ostringstream& out, const std::vector<Shape>& shapes, co
         << attr("rgba", nums({s.rgba[0], s.rgba[1], s.rgba[2], s.rgba[3]}))
         << attr("friction", nums({s.material.sliding_friction, s.material.torsional_friction,
                                   s.material.rolling_friction}))
-        << attr("condim", std::to_string(s.material.contact_dims)) << attr("solimp", nums({d, d, 0.001}))
-        << attr("solref", "0.02 1") << bits << "/>\n";
+        << attr("condim", std::to_string(s.material.contact_dims)) << softness_attrs(s.material.softness) << bits
+        << "/>\n";
+    geom_softness_[name] = s.material.softness;
   }
 }
 
@@ -325,8 +331,7 @@ CompiledMjcf Writer::run() {
                 << attr("condim", std::to_string(m.contact_dims))
                 << attr("friction", nums({m.sliding_friction, m.sliding_friction, m.torsional_friction,
                                           m.rolling_friction, m.rolling_friction}))
-                << attr("solref", "0.02 1") << attr("solimp", nums({s.contact_impedance, s.contact_impedance, 0.001}))
-                << "/>\n";
+                << softness_attrs(mix(geom_softness_.at(name_a), geom_softness_.at(name_b))) << "/>\n";
       }
     }
   }

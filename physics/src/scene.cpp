@@ -57,6 +57,11 @@ int Scene::articulation_index(const std::string& name) const {
   return -1;
 }
 
+ContactSoftness mix(const ContactSoftness& a, const ContactSoftness& b) {
+  return {(a.time_constant + b.time_constant) / 2, (a.damping_ratio + b.damping_ratio) / 2,
+          (a.impedance_min + b.impedance_min) / 2, (a.impedance_max + b.impedance_max) / 2, (a.width + b.width) / 2};
+}
+
 namespace {
 
 [[noreturn]] void fail(const std::string& where, const std::string& what) {
@@ -73,6 +78,12 @@ void validate_shapes(const std::vector<Shape>& shapes, const std::string& owner,
       fail(where, "sizes must be positive");
     if (s.material.contact_dims != 3 && s.material.contact_dims != 4 && s.material.contact_dims != 6)
       fail(where, "contact_dims must be 3, 4 or 6 (MuJoCo's condim; 1 is not supported)");
+    const ContactSoftness& c = s.material.softness;
+    if (!(c.time_constant > 0 && std::isfinite(c.time_constant)) || !(c.damping_ratio > 0 && std::isfinite(c.damping_ratio)))
+      fail(where, "contact softness: time constant and damping ratio must be positive");
+    if (!(c.impedance_min > 0 && c.impedance_min < 1) || !(c.impedance_max > 0 && c.impedance_max < 1))
+      fail(where, "contact softness: impedances must lie in (0, 1)");
+    if (!(c.width >= 0 && std::isfinite(c.width))) fail(where, "contact softness: width must be >= 0");
     if (s.type == ShapeType::Mesh && (!s.mesh || s.mesh->vertices.empty()))
       fail(where, "mesh has no vertices");
     if (s.type == ShapeType::Plane && !allow_plane)
@@ -95,7 +106,6 @@ void validate_softness(const Softness& s, const std::string& where) {
 
 void Scene::validate() const {
   if (!(timestep > 0) || !std::isfinite(timestep)) fail("timestep", "must be positive");
-  if (!(contact_impedance > 0 && contact_impedance < 1)) fail("contact_impedance", "must lie in (0, 1)");
   for (const Articulation& a : articulations) {
     const std::string art = "articulation '" + a.name + "'";
     if (a.links.empty()) fail(art, "has no links");

@@ -135,7 +135,6 @@ FetchEnv::FetchEnv(const FetchConfig& config, const EnvOptions& options)
 physics::Scene FetchEnv::build_scene() const {
   physics::Scene scene;
   scene.timestep = kTimestep;
-  scene.contact_impedance = 0.99;  // the reference's robot geoms: solimp 0.99 0.99 0.01
   scene.solver_iterations = 10;  // Bullet's default: enough with warm starting (the tests hold it)
 
   physics::Articulation robot = fetch_robot();
@@ -153,6 +152,9 @@ physics::Scene FetchEnv::build_scene() const {
     link.joint.limit_softness = {0.01, 1.0, 0.99};
     for (physics::Shape& shape : link.collision) shape.material.contact_dims = 4;
   }
+  // The reference's robot geoms are stiffer than its table and objects (MuJoCo's defaults here).
+  for (physics::Link& link : robot.links)
+    for (physics::Shape& shape : link.collision) shape.material.softness = {0.01, 1.0, 0.99, 0.99, 0.01};
   scene.articulations.push_back(robot);
 
   const physics::Material plain;  // MuJoCo's default friction (1, 0.005, 0.0001)

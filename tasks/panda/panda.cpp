@@ -153,7 +153,6 @@ physics::Scene PandaEnv::build_scene() const {
   physics::Scene scene;
   scene.timestep = kTimestep;
   scene.solver_iterations = 10;
-  scene.contact_impedance = 0.99;  // pybullet's contacts are hard
   scene.friction_cone = physics::FrictionCone::Elliptic;  // Bullet's own, as pybullet solves it
 
   physics::Articulation robot = panda_robot();
@@ -241,6 +240,14 @@ physics::Scene PandaEnv::build_scene() const {
       break;
     }
   }
+
+  // pybullet's contacts are hard: every shape as stiff as MuJoCo lets a contact be.
+  const physics::ContactSoftness hard{0.02, 1.0, 0.99, 0.99, 0.001};
+  for (physics::Articulation& a : scene.articulations)
+    for (physics::Link& link : a.links)
+      for (Shape& shape : link.collision) shape.material.softness = hard;
+  for (Body& body : scene.bodies)
+    for (Shape& shape : body.collision) shape.material.softness = hard;
 
   physics::Camera view;  // panda-gym's render defaults: target (0, 0, 0), distance 1.4, yaw 45, pitch -30
   view.name = "default";

@@ -152,6 +152,31 @@ TEST(Mujoco, GeneratedMjcfLoadsAsWritten) {
   EXPECT_THROW(world->joint_position(0, 3), std::invalid_argument);
 }
 
+// Each geom carries its material's softness as solref / solimp, which MuJoCo mixes by the mean for
+// the contacts it finds; an explicit pair, which MuJoCo does not mix, is written with the mean.
+TEST(Mujoco, ContactSoftnessIsWrittenPerGeomAndMixedForPairs) {
+  Scene s;
+  s.articulations.push_back(twins("jig", Vec3::Zero(), false));
+  auto& links = s.articulations[0].links;
+  links[1].collision[0].material.softness = {0.01, 1.0, 0.99, 0.99, 0.01};
+  links[2].collision[0].material.softness = {0.03, 0.5, 0.8, 0.9, 0.002};
+  s.collision_pairs.push_back({0, 1, 2, false});
+  std::string error;
+  auto m = load_text(scene_to_mjcf(s), error);
+  ASSERT_TRUE(m) << error;
+  ASSERT_EQ(m->ngeom, 2);
+  EXPECT_DOUBLE_EQ(m->geom_solref[0], 0.01);
+  EXPECT_DOUBLE_EQ(m->geom_solimp[mjNIMP * 0 + 1], 0.99);
+  EXPECT_DOUBLE_EQ(m->geom_solref[2 * 1 + 1], 0.5);
+  EXPECT_DOUBLE_EQ(m->geom_solimp[mjNIMP * 1 + 2], 0.002);
+  ASSERT_EQ(m->npair, 1);
+  EXPECT_DOUBLE_EQ(m->pair_solref[0], 0.02);
+  EXPECT_DOUBLE_EQ(m->pair_solref[1], 0.75);
+  EXPECT_DOUBLE_EQ(m->pair_solimp[0], 0.895);
+  EXPECT_DOUBLE_EQ(m->pair_solimp[1], 0.945);
+  EXPECT_DOUBLE_EQ(m->pair_solimp[2], 0.006);
+}
+
 TEST(Mujoco, AnInitialJointPositionPosesTheLinkAsOnBullet) {
   Scene s = testing::pendulum_scene(0.0, 0.0);
   s.articulations[0].links[1].joint.initial_position = 0.7;

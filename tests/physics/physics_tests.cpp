@@ -481,6 +481,78 @@ std::pair<double, double> pressed_block(const std::string& backend, std::optiona
   return {world->joint_position(0, 1), world->joint_position(0, 2)};
 }
 
+// A 10 kg plunger on a vertical slide, pressed by 1000 N into a static slab for 1 s without
+// gravity, both with the given contact softness. Returns how deep it sinks (m).
+double pressed_depth(const std::string& backend, const ContactSoftness& softness) {
+  Scene s;
+  s.gravity = Vec3::Zero();
+  Body slab;
+  slab.name = "slab";
+  slab.is_static = true;
+  slab.pose.position = Vec3(0, 0, -0.05);
+  slab.collision.push_back(box(Vec3(0.5, 0.5, 0.05)));
+  slab.collision.back().material.softness = softness;
+  s.bodies.push_back(slab);
+  Articulation a;
+  a.name = "press";
+  a.links.push_back(root_link());
+  Link plunger;
+  plunger.name = "plunger";
+  plunger.parent = 0;
+  plunger.joint.name = "z";
+  plunger.joint.type = JointType::Prismatic;
+  plunger.joint.axis = Vec3::UnitZ();
+  plunger.joint.origin.position = Vec3(0, 0, 0.05);  // at q = 0 its face touches the slab
+  plunger.inertial = solid_box(10.0, Vec3::Constant(0.05));
+  plunger.collision.push_back(box(Vec3::Constant(0.05)));
+  plunger.collision.back().material.softness = softness;
+  a.links.push_back(plunger);
+  s.articulations.push_back(a);
+  PositionServo servo;
+  servo.name = "z";
+  servo.link = 1;
+  servo.kp = 1e6;
+  servo.force_range = std::array<double, 2>{-1000.0, 1000.0};
+  s.servos.push_back(servo);
+  auto world = make_world(s, backend);
+  world->set_servo_control(0, -0.5);
+  world->step(500);
+  return -world->joint_position(0, 1);
+}
+
+// The scene's materials say how soft their contacts are (MuJoCo's solref / solimp), and every
+// backend honours them: a softer pair lets a pressed part sink much deeper. (How deep differs
+// between the engines: MuJoCo's regulariser scales with the inverse inertia, Bullet's CFM does not.)
+TEST_P(Physics, PressedPartSinksDeeperIntoASofterSurface) {
+  const double firm = pressed_depth(GetParam(), ContactSoftness{});
+  const double soft = pressed_depth(GetParam(), ContactSoftness{0.04, 1.0, 0.8, 0.8, 0.001});
+  EXPECT_GT(firm, 0.0);
+  EXPECT_GT(soft, 3 * firm) << "firm " << firm << " soft " << soft;
+  EXPECT_LT(soft, 0.05);  // it still holds
+}
+
+// One Bullet collision object has one softness, so Bullet refuses a part whose shapes differ in it,
+// naming the part; MuJoCo gives each geom its own.
+TEST_P(Physics, ShapesOfDifferentSoftnessInOnePartAreRefusedByBullet) {
+  Scene s = drop_scene();
+  Body& box_body = s.bodies[1];
+  box_body.collision.push_back(box_body.collision[0]);
+  box_body.collision[1].local.position = Vec3(0.05, 0, 0);
+  box_body.collision[1].material.softness.time_constant = 0.05;
+  if (GetParam() == "mujoco") {
+    EXPECT_NO_THROW(make_world(s, GetParam()));
+    return;
+  }
+  try {
+    make_world(s, GetParam());
+    FAIL() << "expected a refusal";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("body '" + box_body.name + "'"), std::string::npos) << what;
+    EXPECT_NE(what.find("contact softness"), std::string::npos) << what;
+  }
+}
+
 TEST_P(Physics, CollisionPairsMakeLinksOfOneArticulationCollide) {
   // Unpaired, the block passes through the root (10 N on 2 kg for 0.5 s: 0.625 m).
   EXPECT_LT(pressed_block(GetParam(), std::nullopt).first, -0.3);
@@ -519,6 +591,15 @@ TEST_P(Physics, BadScenesAreRefusedWithTheElementNamed) {
     FAIL() << "accepted a link paired with itself";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("collision pair 'slider'-'slider'"), std::string::npos) << e.what();
+  }
+  Scene soft = drop_scene();
+  soft.bodies[1].collision[0].material.softness.impedance_max = 1.5;
+  try {
+    make_world(soft, GetParam());
+    FAIL() << "accepted an impedance above 1";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("body 'box'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("impedances must lie in (0, 1)"), std::string::npos) << e.what();
   }
   Scene t = drop_scene();
   t.articulations[0].links[2].parent = 5;

@@ -18,10 +18,9 @@ const std::filesystem::path kReference = GOALBENCH_TEST_REFERENCE_DIR;
 
 
 // The scripted experts solve the tasks at the rates issue 2 asks on Bullet, where they were tuned
-// (the Slide strike is calibrated on it). On the other backends (issue 8) Push and Slide fall short
-// so far: MuJoCo 0.88 / 0.11, bullet-f32 0.92 / 0.14 measured (Push on MuJoCo: the arm reaches
-// ~2 cm less far, and objects near the far table edge cannot be pushed back from behind; Slide: the
-// strike's kick differs with the contact model). The test holds what they reach there.
+// (the Slide strike is calibrated on it), and Push on every backend. Slide falls short elsewhere
+// (issue 8): MuJoCo 0.21, bullet-f32 0.15 measured; the strike's kick differs with the contact
+// model, and single strikes hit or miss chaotically. The test holds what they reach there.
 class FetchExperts : public ::testing::TestWithParam<std::string> {
  protected:
   double required(double issue_rate, double elsewhere) const { return GetParam() == "bullet" ? issue_rate : elsewhere; }
@@ -29,13 +28,13 @@ class FetchExperts : public ::testing::TestWithParam<std::string> {
 
 TEST_P(FetchExperts, ReachSucceeds) { EXPECT_GE(expert_success_rate("FetchReach-v1", 100, GetParam()), 0.99); }
 TEST_P(FetchExperts, PushSucceeds) {
-  EXPECT_GE(expert_success_rate("FetchPush-v1", 100, GetParam()), required(0.90, 0.80));
+  EXPECT_GE(expert_success_rate("FetchPush-v1", 100, GetParam()), 0.90);
 }
 TEST_P(FetchExperts, PickAndPlaceSucceeds) {
   EXPECT_GE(expert_success_rate("FetchPickAndPlace-v1", 100, GetParam()), 0.90);
 }
 TEST_P(FetchExperts, SlideSucceeds) {
-  EXPECT_GE(expert_success_rate("FetchSlide-v1", 100, GetParam()), required(0.30, 0.08));
+  EXPECT_GE(expert_success_rate("FetchSlide-v1", 100, GetParam()), required(0.30, 0.10));
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, FetchExperts, ::testing::ValuesIn(physics::backend_names()),
@@ -46,23 +45,31 @@ INSTANTIATE_TEST_SUITE_P(Backends, FetchExperts, ::testing::ValuesIn(physics::ba
                            return name;
                          });
 
-// The same reset seed starts the same episode on every backend: object, goal and gripper agree
-// within 5 mm (issue 8). Where the gripper settles pressed on the table (Push, Slide) the contact
-// models decide, and MuJoCo's start differs by up to 1 cm so far: held at 1.2 cm until the scene
-// carries per-material contact softness.
+// The same reset seed starts the same episode on every backend: object and goal agree within 5 mm
+// (issue 8), also where the gripper settles pressed on the table (Push, Slide) and the contacts'
+// softness decides. One exception, MuJoCo's own: its cylinder-box contact holds the Slide puck ~6 mm
+// deep in the table (the reference MJCF does too: height_offset 0.414, FetchReference tests), so
+// there the heights differ by that and the rest agrees within 5 mm.
 TEST(FetchBackends, SameSeedSameStartOnEveryBackend) {
   for (const std::string id : {"FetchReach-v1", "FetchPush-v1", "FetchSlide-v1", "FetchPickAndPlace-v1"}) {
+    const std::vector<std::string> backends = physics::backend_names();
     std::vector<Observation> starts;
-    for (const std::string& backend : physics::backend_names()) {
+    for (const std::string& backend : backends) {
       EnvOptions options;
       options.backend = backend;
       starts.push_back(make_env(id, options)->reset(17));
     }
-    const double tolerance = id == "FetchPush-v1" || id == "FetchSlide-v1" ? 0.012 : 0.005;
     for (std::size_t b = 1; b < starts.size(); ++b) {
-      EXPECT_LT((starts[b].achieved_goal - starts[0].achieved_goal).norm(), tolerance) << id << " backend " << b;
-      EXPECT_EQ(starts[b].desired_goal.size(), starts[0].desired_goal.size());
-      EXPECT_LT((starts[b].desired_goal - starts[0].desired_goal).norm(), tolerance) << id << " backend " << b;
+      Vector achieved = starts[b].achieved_goal, desired = starts[b].desired_goal;
+      ASSERT_EQ(desired.size(), starts[0].desired_goal.size());
+      if (id == "FetchSlide-v1" && backends[b] == "mujoco") {
+        EXPECT_NEAR(achieved[2] - starts[0].achieved_goal[2], -0.006, 0.0015);
+        EXPECT_NEAR(desired[2] - starts[0].desired_goal[2], -0.006, 0.0015);
+        achieved[2] = starts[0].achieved_goal[2];
+        desired[2] = starts[0].desired_goal[2];
+      }
+      EXPECT_LT((achieved - starts[0].achieved_goal).norm(), 0.005) << id << " on " << backends[b];
+      EXPECT_LT((desired - starts[0].desired_goal).norm(), 0.005) << id << " on " << backends[b];
     }
   }
 }

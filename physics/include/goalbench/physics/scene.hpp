@@ -32,6 +32,22 @@ struct Pose {
   }
 };
 
+// How soft a shape's contacts are, in MuJoCo's terms (its defaults here): solref = (time_constant,
+// damping_ratio), how fast a penetration is pulled back; solimp = (impedance_min, impedance_max,
+// width), the impedance d rising from min at no penetration to max at `width` metres. Contacts are
+// regularised by (1 - d) / d: a pressed body sinks ~ g tc^2 (1 - d) / d and creeps where pulled.
+struct ContactSoftness {
+  double time_constant = 0.02;
+  double damping_ratio = 1.0;
+  double impedance_min = 0.9;
+  double impedance_max = 0.95;
+  double width = 0.001;
+  bool operator==(const ContactSoftness&) const = default;
+};
+
+// A contact between two shapes takes the mean of their softness (MuJoCo's solmix, equal weights).
+ContactSoftness mix(const ContactSoftness& a, const ContactSoftness& b);
+
 // Surface properties of a collision shape. Friction follows MuJoCo's triple: sliding, torsional
 // (spinning) and rolling, and its condim: 3 = sliding only, 4 = and torsional, 6 = and rolling.
 // Two shapes in contact combine by taking the larger of each (MuJoCo's rule).
@@ -41,6 +57,7 @@ struct Material {
   double rolling_friction = 0.0001;
   double restitution = 0.0;
   int contact_dims = 3;
+  ContactSoftness softness;
 };
 
 // A triangle mesh, shared between shapes. Collision uses its convex hull (as MuJoCo does).
@@ -223,8 +240,6 @@ struct Scene {
   double timestep = 0.002;
   Vec3 gravity = Vec3(0, 0, -9.81);
   int solver_iterations = 50;
-  // MuJoCo's contact impedance d (solimp): contacts are soft, regularised by (1 - d) / d.
-  double contact_impedance = 0.95;
   FrictionCone friction_cone = FrictionCone::Pyramidal;
   std::vector<Articulation> articulations;
   std::vector<Body> bodies;
