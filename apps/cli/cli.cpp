@@ -182,6 +182,9 @@ int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
                       "Gradient updates between target updates; 0: one per cycle, after its updates (default 0, the HER "
                       "baselines; 1 is Stable-Baselines' SAC)")
         ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
+    train->add_option("--action-l2", t.sac.action_l2,
+                      "Weight of mean(a^2) in the actor's loss (the HER baselines' action_l2 = 1; default 0)")
+        ->check(CLI::NonNegativeNumber);
     train->add_option("--lr", t.sac.critic_learning_rate, "Adam learning rate of the critics (default 1e-3)")->check(CLI::PositiveNumber);
     train->add_option("--actor-lr", t.sac.actor_learning_rate, "Adam learning rate of the actor (default 1e-3)")->check(CLI::PositiveNumber);
     train->add_option("--hidden", t.sac.hidden, "Hidden layer sizes (default 256 256 256)")->expected(1, 16)->check(CLI::Range(1, 1 << 16));

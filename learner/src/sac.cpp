@@ -65,6 +65,7 @@ Sac::Sac(SacDimensions dims, SacOptions options, std::uint64_t seed)
   if (dims.observation <= 0 || dims.goal <= 0 || dims.action <= 0) throw std::invalid_argument("SAC dimensions must be positive");
   if (!(options_.gamma > 0 && options_.gamma < 1)) throw std::invalid_argument("gamma must be in (0, 1)");
   if (!(options_.polyak >= 0 && options_.polyak < 1)) throw std::invalid_argument("polyak must be in [0, 1)");
+  if (!(options_.action_l2 >= 0) || !std::isfinite(options_.action_l2)) throw std::invalid_argument("action_l2 must be >= 0");
   if (!(options_.initial_entropy_coef > 0)) throw std::invalid_argument("the entropy coefficient must be positive");
   const int in = dims.observation + dims.goal;
   actor_ = Mlp<float>(layer_sizes(in, options_.hidden, 2 * dims.action), rng_, options_.init);
@@ -243,19 +244,21 @@ void Sac::actor_shard(const Matrix& actor_in, const Matrix& noise, float alpha, 
   const auto q2_pi = q2_.forward(h.critic_in_policy, h.q2_policy_cache).row(0);
   // dL/dQ = -1/B on whichever critic is the smaller for that sample.
   Eigen::RowVectorXf grad_q1(n), grad_q2(n);
+  const float l2 = static_cast<float>(options_.action_l2) / static_cast<float>(A);
   h.actor_loss = h.log_prob = 0;
   for (Eigen::Index b = 0; b < n; ++b) {
     const bool first = q1_pi[b] <= q2_pi[b];
     grad_q1[b] = first ? -inv_b : 0.0f;
     grad_q2[b] = first ? 0.0f : -inv_b;
-    h.actor_loss += alpha * p.log_prob[b] - std::min(q1_pi[b], q2_pi[b]);
+    h.actor_loss += alpha * p.log_prob[b] - std::min(q1_pi[b], q2_pi[b]) + l2 * p.action.col(b).squaredNorm();
     h.log_prob += p.log_prob[b];
   }
   if (!gradient) return;
   q1_.backward(grad_q1, h.q1_policy_cache, nullptr, &h.input_gradient_1);
   q2_.backward(grad_q2, h.q2_policy_cache, nullptr, &h.input_gradient_2);
   const Eigen::Index action_row = in.rows();
-  const Matrix grad_action = h.input_gradient_1.middleRows(action_row, A) + h.input_gradient_2.middleRows(action_row, A);
+  const Matrix grad_action = h.input_gradient_1.middleRows(action_row, A) + h.input_gradient_2.middleRows(action_row, A) +
+                             (2.0f * l2 * inv_b) * p.action;
   // Through tanh: da/du = 1 - a^2; d(log pi)/du = 2 a (from -log(1 - tanh(u)^2)); u = mean + std * noise.
   const Matrix grad_u = (grad_action.array() * (1.0f - p.action.array().square()) + (alpha * inv_b * 2.0f) * p.action.array()).matrix();
   const float half_range = 0.5f * static_cast<float>(options_.log_std_max - options_.log_std_min);

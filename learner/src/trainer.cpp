@@ -209,6 +209,7 @@ nlohmann::json to_json(const TrainOptions& o) {
                         {"entropy_learning_rate", o.sac.entropy_learning_rate},
                         {"gamma", o.sac.gamma},
                         {"polyak", o.sac.polyak},
+                        {"action_l2", o.sac.action_l2},
                         {"initial_entropy_coef", o.sac.initial_entropy_coef},
                         {"tune_entropy", o.sac.tune_entropy},
                         {"target_entropy", o.sac.target_entropy_set ? nlohmann::json(o.sac.target_entropy) : nlohmann::json()},
@@ -273,6 +274,7 @@ TrainOptions train_options_from_json(const nlohmann::json& j) {
   o.sac.gamma = field<double>(sac, "gamma", sw);
   o.gamma_set = true;  // the file's gamma is the one the run used
   o.sac.polyak = field<double>(sac, "polyak", sw);
+  if (sac.contains("action_l2")) o.sac.action_l2 = field<double>(sac, "action_l2", sw);  // absent before it existed
   o.sac.initial_entropy_coef = field<double>(sac, "initial_entropy_coef", sw);
   o.sac.tune_entropy = field<bool>(sac, "tune_entropy", sw);
   if (sac.contains("target_entropy") && !sac["target_entropy"].is_null()) {

@@ -401,12 +401,14 @@ TEST(Sac, UpdatesGiveTheSameNumbersOnOneThreadAsOnTwo) {
 }
 
 TEST(Sac, ActorGradientMatchesNumericalDifferences) {
-  // The reparameterised gradient through tanh, the log-std squashing, the entropy term and the
-  // smaller of the twin critics, against central differences of the same objective (fixed noise).
+  // The reparameterised gradient through tanh, the log-std squashing, the entropy term, the action
+  // penalty and the smaller of the twin critics, against central differences of the same objective
+  // (fixed noise).
   const SacDimensions dims{5, 2, 3};
   SacOptions options;
   options.hidden = {16, 16};
   options.initial_entropy_coef = 0.3;
+  options.action_l2 = 1.0;
   Sac agent(dims, options, 11);
   const int B = 6;
   const TransitionBatch batch = random_transition_batch(dims, B, 6);

@@ -30,6 +30,9 @@ struct SacOptions {
   double target_entropy = 0;  // used when target_entropy_set; otherwise -action_dim
   bool target_entropy_set = false;
   bool clip_target = true;  // TD targets clipped to [-1 / (1 - gamma), 0], the sparse reward's range
+  // The HER baselines' action_l2: the actor's loss gains action_l2 * mean(a^2) over the batch and the
+  // action's components (of the policy's sampled action here), which keeps it from saturating.
+  double action_l2 = 0.0;
   double log_std_min = -5.0, log_std_max = 2.0;
   Init init = Init::Xavier;
   // An update computes its batch in two halves; with parallel_update they run on two threads
@@ -43,7 +46,7 @@ struct SacDimensions {
 
 struct UpdateStats {
   double critic_loss = 0;  // 0.5 * (mean squared TD error of Q1 + of Q2)
-  double actor_loss = 0;   // mean(alpha * log pi - min Q)
+  double actor_loss = 0;   // mean(alpha * log pi - min Q + action_l2 * mean_i a_i^2)
   double entropy_coef = 0;
 };
 
