@@ -144,16 +144,20 @@ class FetchParity : public ::testing::TestWithParam<std::string> {
   }
 };
 
-// Our settled gripper starts where the reference's does (tasks.md §3.6): within 5 mm, also for
-// Push and Slide, where it is pressed into the table and the contact's softness decides.
+// Our settled gripper starts where the reference's does (tasks.md §3.6), on every backend: within
+// 5 mm, also for Push and Slide, where it is pressed into the table and the contacts' softness
+// decides.
 TEST_P(FetchParity, InitialGripperPositionMatchesTheReference) {
-  auto env = make_env(GetParam());
   reference::FetchReference ref({GetParam(), kReference});
-  const auto& fetch = dynamic_cast<const fetch::FetchEnv&>(*env);
-  const double error = (fetch.initial_gripper_position() - ref.initial_gripper_xpos()).norm();
-  EXPECT_LT(error, 0.005)
-      << "ours " << fetch.initial_gripper_position().transpose() << " reference "
-      << ref.initial_gripper_xpos().transpose();
+  for (const std::string& backend : physics::backend_names()) {
+    EnvOptions options;
+    options.backend = backend;
+    auto env = make_env(GetParam(), options);
+    const auto& fetch = dynamic_cast<const fetch::FetchEnv&>(*env);
+    const double error = (fetch.initial_gripper_position() - ref.initial_gripper_xpos()).norm();
+    EXPECT_LT(error, 0.005) << backend << ": ours " << fetch.initial_gripper_position().transpose() << " reference "
+                            << ref.initial_gripper_xpos().transpose();
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Fetch, FetchParity,
