@@ -496,24 +496,12 @@ double pressed_depth(const std::string& backend, const ContactSoftness& softness
   Articulation a;
   a.name = "press";
   a.links.push_back(root_link());
-  Link plunger;
-  plunger.name = "plunger";
-  plunger.parent = 0;
-  plunger.joint.name = "z";
-  plunger.joint.type = JointType::Prismatic;
-  plunger.joint.axis = Vec3::UnitZ();
-  plunger.joint.origin.position = Vec3(0, 0, 0.05);  // at q = 0 its face touches the slab
-  plunger.inertial = solid_box(10.0, Vec3::Constant(0.05));
-  plunger.collision.push_back(box(Vec3::Constant(0.05)));
+  // At q = 0 its face touches the slab.
+  Link plunger = box_link("plunger", 0, JointType::Prismatic, Vec3::UnitZ(), Vec3(0, 0, 0.05), 10.0, Vec3::Constant(0.05));
   plunger.collision.back().material.softness = softness;
   a.links.push_back(plunger);
   s.articulations.push_back(a);
-  PositionServo servo;
-  servo.name = "z";
-  servo.link = 1;
-  servo.kp = 1e6;
-  servo.force_range = std::array<double, 2>{-1000.0, 1000.0};
-  s.servos.push_back(servo);
+  s.servos.push_back({.name = "plunger", .link = 1, .kp = 1e6, .force_range = std::array<double, 2>{-1000.0, 1000.0}});
   auto world = make_world(s, backend);
   world->set_servo_control(0, -0.5);
   world->step(500);

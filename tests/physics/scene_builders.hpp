@@ -30,6 +30,22 @@ inline Link root_link() {
   return root;
 }
 
+// A solid box link of `mass` and half extents `half`, colliding as that box, on a joint of `type`
+// about or along `axis` (the joint named after the link), its frame at `origin` in the parent's.
+inline Link box_link(const std::string& name, int parent, JointType type, const Vec3& axis, const Vec3& origin,
+                     double mass, const Vec3& half) {
+  Link l;
+  l.name = name;
+  l.parent = parent;
+  l.joint.name = name;
+  l.joint.type = type;
+  l.joint.axis = axis;
+  l.joint.origin.position = origin;
+  l.inertial = solid_box(mass, half);
+  l.collision.push_back(box(half));
+  return l;
+}
+
 inline Body floor_body() {
   Body floor;
   floor.name = "floor";
