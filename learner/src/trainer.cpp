@@ -557,7 +557,14 @@ void Trainer::load_checkpoint(const std::string& path) {
   } catch (const nlohmann::json::exception&) {
     in.fail("an unreadable configuration");
   }
-  // The configuration must be the run's own, apart from the total steps a resume may change.
+  // The configuration must be the run's own, apart from the total steps a resume may change. The
+  // saved one is read as options first, so that a checkpoint written before an option existed
+  // compares with the option at the default it then had.
+  try {
+    saved = to_json(train_options_from_json(saved));
+  } catch (const std::exception&) {
+    in.fail("an unreadable configuration");
+  }
   nlohmann::json now = to_json(options_);
   saved.erase("steps");
   now.erase("steps");

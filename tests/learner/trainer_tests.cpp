@@ -1,4 +1,5 @@
 // Training runs: determinism, the run directory, checkpoints, resume, and learning FetchReach.
+#include "goalbench/learner/serialize.hpp"
 #include "goalbench/learner/trainer.hpp"
 #include "goalbench/tasks/registry.hpp"
 
@@ -160,6 +161,35 @@ TEST(Trainer, ResumeContinuesAKilledRunExactly) {
   EXPECT_EQ(a, b);
   EXPECT_EQ(read_file(fs::path(whole) / "policy.bin"), read_file(fs::path(resumed) / "policy.bin"));
   EXPECT_EQ(read_run_config(resumed).steps, 600);
+}
+
+// A run directory written before an option existed (config.json and the checkpoint's copy of it
+// both without it) resumes with the option at its default, and continues as the run would have.
+TEST(Trainer, ResumesARunWrittenBeforeLaterOptions) {
+  const std::string whole = fresh_dir("old_whole"), old = fresh_dir("old_resumed");
+  Trainer(small_run(600), whole).run();
+  Trainer(small_run(400), old).run();
+  auto strip = [](nlohmann::json j) {
+    j.erase("target_update_every");
+    j.at("sac").erase("action_l2");
+    return j;
+  };
+  const std::string config = strip(to_json(read_run_config(old))).dump(2);
+  std::ofstream(fs::path(old) / "config.json") << config;
+  const fs::path checkpoint = fs::path(old) / "checkpoint.bin";
+  const std::vector<unsigned char> payload = read_checked_file(checkpoint.string(), "GBCKPT01");
+  ByteReader in(payload.data(), payload.size(), checkpoint.string());
+  ByteWriter out;
+  out.put(in.get<std::uint32_t>());
+  out.put_string(strip(nlohmann::json::parse(in.get_string())).dump());
+  const std::size_t rest = in.remaining();
+  std::vector<unsigned char> tail(rest);
+  in.get_bytes(tail.data(), rest);
+  out.put_bytes(tail.data(), rest);
+  write_checked_file(checkpoint.string(), "GBCKPT01", out.bytes());
+  Trainer::resume(old, 600)->run();
+  EXPECT_EQ(without_timing(csv(fs::path(whole) / "metrics.csv")), without_timing(csv(fs::path(old) / "metrics.csv")));
+  EXPECT_EQ(read_file(fs::path(whole) / "policy.bin"), read_file(fs::path(old) / "policy.bin"));
 }
 
 TEST(Trainer, RefusesACorruptCheckpointAndLeavesTheRunIntact) {
