@@ -50,7 +50,6 @@ namespace {
 using bullet::JointDrivesConstraint;
 using bullet::SoftWeldConstraint;
 
-
 // Collision margin of every shape: small, as MuJoCo's geom margin of 1 mm, so that boxes keep
 // their corners and hulls do not grow.
 constexpr double kMargin = 0.001;
