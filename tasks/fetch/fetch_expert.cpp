@@ -118,7 +118,7 @@ class PickAndPlaceExpert final : public Policy {
   int closing_ = 0;
 };
 
-// Lines up behind the puck and strikes it once, with the launch velocity that friction brings to
+// Lines up behind the puck and strikes it, with the launch velocity that friction brings to
 // rest on the goal (pyramid_launch_velocity). The arm reaches only ~0.2 m past the puck's start, so
 // pushing it all the way is not an option; a strike at full speed sends the puck ~0.4 m, nearer
 // goals are reachable. The fingers' flat front faces world +x (the gripper's yaw is not controlled),
@@ -178,20 +178,31 @@ class SlideExpert final : public Policy {
     switch (phase_) {
       case Phase::Approach:
         if (off_line < 0.006) phase_ = Phase::Lower;
+        // The gripper starts near the puck: rise clear of it first, or the sweep knocks it away.
+        if (grip.z() < object.z() + 0.04 && (grip.head<2>() - object.head<2>()).norm() < 0.1)
+          return toward(grip, Vector3d(grip.x(), grip.y(), object.z() + 0.05), 0.0);
         return toward(grip, Vector3d(behind.x(), behind.y(), object.z() + 0.05), 0.0);
       case Phase::Lower:
         if (off_line > 0.02) phase_ = Phase::Approach;
         if (grip.z() - object.z() < 0.006) phase_ = Phase::Strike;
         return toward(grip, Vector3d(behind.x(), behind.y(), object.z()), 0.0);
-      case Phase::Strike: {
-        // Once the puck is off, stop: it should carry only the strike's speed.
+      case Phase::Strike:
+      case Phase::Push: {
+        // The kick depends on the contact model (MuJoCo's softer contacts send the puck off at ~80%
+        // of Bullet's speed), so after it the puck's speed is measured against what the goal needs
+        // from where the puck now is, and while it is short the gripper's target moves on at that
+        // speed. The gripper lags its target (~0.6 of its speed), so it touches the puck again only
+        // when the kick left it well short: a top-up, not a second strike.
         const Vector2d object_velocity = (o.observation.segment<2>(14) + o.observation.segment<2>(20)) / kControlDt;
-        if (++strike_steps_ > kStrikeSteps || object_velocity.norm() > 0.05) {
+        const double needed = pyramid_launch_velocity(o.desired_goal.head<2>() - object.head<2>(), kDeceleration).norm();
+        if (phase_ == Phase::Strike && object_velocity.norm() > 0.05) phase_ = Phase::Push;
+        if (++strike_steps_ > kStrikeSteps || (phase_ == Phase::Push && object_velocity.norm() >= needed)) {
           phase_ = Phase::Retreat;
           Vector back = toward(grip, Vector3d(grip.x(), grip.y(), object.z() + 0.1), 0.0);
           back.head<2>() = -dir_ * action_;
           return back;
         }
+        if (phase_ == Phase::Push) action_ = std::clamp(kPushMargin * needed / kTargetSpeed, 0.05, 1.0);
         Vector a = toward(grip, Vector3d(grip.x(), grip.y(), object.z()), 0.0);
         a.head<2>() = dir_ * action_;
         return a;
@@ -203,12 +214,14 @@ class SlideExpert final : public Policy {
   }
 
  private:
-  enum class Phase { Approach, Lower, Strike, Retreat };
+  enum class Phase { Approach, Lower, Strike, Push, Retreat };
   static constexpr double kBehind = 0.05;
   static constexpr double kDeceleration = 1.0;  // m/s^2 along an axis: friction 0.1 on the puck, as measured
-  static constexpr double kKick = 0.9;          // puck speed (m/s) per unit of strike action
-  static constexpr int kStrikeSteps = 6;
+  static constexpr double kKick = 0.9;          // puck speed (m/s) per unit of strike action, on Bullet
+  static constexpr int kStrikeSteps = 12;
   static constexpr double kControlDt = 0.04;  // observed velocities are per control step
+  static constexpr double kTargetSpeed = kStep / kControlDt;  // m/s of the gripper's target per unit action
+  static constexpr double kPushMargin = 1.05;
   Phase phase_ = Phase::Approach;
   Vector2d dir_ = Vector2d::UnitX();
   double action_ = 0;

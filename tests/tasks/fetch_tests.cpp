@@ -17,13 +17,16 @@ using testing::expert_success_rate;
 const std::filesystem::path kReference = GOALBENCH_TEST_REFERENCE_DIR;
 
 
-// The scripted experts solve the tasks at the rates issue 2 asks on Bullet, where they were tuned
-// (the Slide strike is calibrated on it), and Push on every backend. Slide falls short elsewhere
-// (issue 8): MuJoCo 0.21, bullet-f32 0.15 measured; the strike's kick differs with the contact
-// model, and single strikes hit or miss chaotically. The test holds what they reach there.
+// The scripted experts solve the tasks at the rates issue 2 asks on Bullet and on MuJoCo. The Slide
+// expert measures its kick and tops it up, so MuJoCo's softer kick (~80% of Bullet's speed) costs
+// little: 0.38 Bullet, 0.35 MuJoCo. On bullet-f32 it reaches 0.17: single precision kicks the puck
+// erratically (the spread of the stopping distance along the aim is ~4x double's), and the test
+// holds what it reaches there.
 class FetchExperts : public ::testing::TestWithParam<std::string> {
  protected:
-  double required(double issue_rate, double elsewhere) const { return GetParam() == "bullet" ? issue_rate : elsewhere; }
+  double required(double issue_rate, double single_precision) const {
+    return GetParam() == "bullet-f32" ? single_precision : issue_rate;
+  }
 };
 
 TEST_P(FetchExperts, ReachSucceeds) { EXPECT_GE(expert_success_rate("FetchReach-v1", 100, GetParam()), 0.99); }
@@ -34,7 +37,7 @@ TEST_P(FetchExperts, PickAndPlaceSucceeds) {
   EXPECT_GE(expert_success_rate("FetchPickAndPlace-v1", 100, GetParam()), 0.90);
 }
 TEST_P(FetchExperts, SlideSucceeds) {
-  EXPECT_GE(expert_success_rate("FetchSlide-v1", 100, GetParam()), required(0.30, 0.10));
+  EXPECT_GE(expert_success_rate("FetchSlide-v1", 100, GetParam()), required(0.30, 0.15));
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, FetchExperts, ::testing::ValuesIn(physics::backend_names()),
