@@ -120,7 +120,7 @@ class PickAndPlaceExpert final : public Policy {
 
 // Lines up behind the puck and strikes it, with the launch velocity that friction brings to
 // rest on the goal (pyramid_launch_velocity). The arm reaches only ~0.2 m past the puck's start, so
-// pushing it all the way is not an option; a strike at full speed sends the puck ~0.4 m, nearer
+// pushing it all the way is not an option; a strike at full speed sends the puck ~0.5 m, nearer
 // goals are reachable. The fingers' flat front faces world +x (the gripper's yaw is not controlled),
 // so a strike at an angle sends the puck off nearer to +x than it was aimed: the aim comes from a
 // table of strike angle against the puck's launch heading, measured on this model (degrees from +x).
@@ -221,7 +221,7 @@ class SlideExpert final : public Policy {
   static constexpr int kStrikeSteps = 12;
   static constexpr double kControlDt = 0.04;  // observed velocities are per control step
   static constexpr double kTargetSpeed = kStep / kControlDt;  // m/s of the gripper's target per unit action
-  static constexpr double kPushMargin = 1.05;
+  static constexpr double kPushMargin = 1.05;  // the top-up aims a little above the needed speed
   Phase phase_ = Phase::Approach;
   Vector2d dir_ = Vector2d::UnitX();
   double action_ = 0;
