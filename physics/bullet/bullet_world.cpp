@@ -8,6 +8,7 @@
 // the State vector alone determines what follows.
 #include "bullet_world.hpp"
 
+#include "contact_solver.hpp"
 #include "drive_constraints.hpp"
 
 #include <BulletCollision/BroadphaseCollision/btSimpleBroadphase.h>
@@ -281,7 +282,7 @@ class BulletWorld final : public World {
   std::unique_ptr<btDefaultCollisionConfiguration> configuration_;
   std::unique_ptr<PairDispatcher> dispatcher_;
   std::unique_ptr<btSimpleBroadphase> broadphase_;
-  std::unique_ptr<btMultiBodyConstraintSolver> solver_;
+  std::unique_ptr<bullet::ContactSolver> solver_;
   std::unique_ptr<btMultiBodyDynamicsWorld> world_;
   std::unique_ptr<PairFilter> filter_;
   std::unordered_map<const btCollisionObject*, ContactSoftness> collider_softness_;  // until filter_ holds it
@@ -320,10 +321,23 @@ class PairFilter : public btOverlapFilterCallback {
     const btCollisionObject* b;
     bool frictionless = false;
   };
+  // `colliders` are every collision object of the world; each gets its place in the pair table.
   PairFilter(std::vector<Pair> excluded, std::vector<Pair> included,
-             std::unordered_map<const btCollisionObject*, ContactSoftness> softness, bool pyramidal)
+             std::unordered_map<const btCollisionObject*, ContactSoftness> softness, bool pyramidal,
+             const std::vector<btCollisionObject*>& colliders)
       : excluded_(std::move(excluded)), included_(std::move(included)), softness_(std::move(softness)),
-        pyramidal_(pyramidal) {}
+        pyramidal_(pyramidal), count_(colliders.size()), collides_(count_ * count_), paired_(count_ * count_) {
+    // Decided once per pair: the broad phase asks for every overlapping pair at every physics step.
+    for (std::size_t i = 0; i < count_; ++i) colliders[i]->setUserIndex3(static_cast<int>(i));
+    for (std::size_t i = 0; i < count_; ++i)
+      for (std::size_t j = 0; j < count_; ++j) {
+        const btCollisionObject* a = colliders[i];
+        const btCollisionObject* b = colliders[j];
+        paired_[i * count_ + j] = find(included_, a, b) != nullptr;
+        collides_[i * count_ + j] = !find(excluded_, a, b) && (!same_multibody(a, b) || paired_[i * count_ + j] ||
+                                                               btMultiBodyLinkCollider::upcast(a)->checkCollideWithOverride(b));
+      }
+  }
 
   const ContactSoftness& softness(const btCollisionObject* o) const { return softness_.at(o); }
   bool pyramidal() const { return pyramidal_; }
@@ -332,16 +346,11 @@ class PairFilter : public btOverlapFilterCallback {
     if (!(p0->m_collisionFilterGroup & p1->m_collisionFilterMask) ||
         !(p1->m_collisionFilterGroup & p0->m_collisionFilterMask))
       return false;
-    const auto* a = static_cast<const btCollisionObject*>(p0->m_clientObject);
-    const auto* b = static_cast<const btCollisionObject*>(p1->m_clientObject);
-    if (find(excluded_, a, b)) return false;
-    if (const auto* la = btMultiBodyLinkCollider::upcast(a))
-      if (const auto* lb = btMultiBodyLinkCollider::upcast(b))
-        if (la->m_multiBody == lb->m_multiBody) return find(included_, a, b) || la->checkCollideWithOverride(b);
-    return true;
+    return collides_[slot(static_cast<const btCollisionObject*>(p0->m_clientObject),
+                          static_cast<const btCollisionObject*>(p1->m_clientObject))];
   }
 
-  bool paired(const btCollisionObject* a, const btCollisionObject* b) const { return find(included_, a, b) != nullptr; }
+  bool paired(const btCollisionObject* a, const btCollisionObject* b) const { return paired_[slot(a, b)]; }
   bool frictionless(const btCollisionObject* a, const btCollisionObject* b) const {
     const Pair* p = find(included_, a, b);
     return p != nullptr && p->frictionless;
@@ -360,9 +369,19 @@ class PairFilter : public btOverlapFilterCallback {
       if ((p.a == x && p.b == y) || (p.a == y && p.b == x)) return &p;
     return nullptr;
   }
+  static bool same_multibody(const btCollisionObject* a, const btCollisionObject* b) {
+    const auto* la = btMultiBodyLinkCollider::upcast(a);
+    const auto* lb = btMultiBodyLinkCollider::upcast(b);
+    return la != nullptr && lb != nullptr && la->m_multiBody == lb->m_multiBody;
+  }
+  std::size_t slot(const btCollisionObject* a, const btCollisionObject* b) const {
+    return static_cast<std::size_t>(a->getUserIndex3()) * count_ + static_cast<std::size_t>(b->getUserIndex3());
+  }
   std::vector<Pair> excluded_, included_;
   std::unordered_map<const btCollisionObject*, ContactSoftness> softness_;
   bool pyramidal_;
+  std::size_t count_;
+  std::vector<char> collides_, paired_;  // count_ x count_, by user index 3
 };
 
 // Bullet's dispatcher asks each multibody link whether it collides with another link of its own
@@ -399,7 +418,7 @@ BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
   configuration_ = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher_ = std::make_unique<PairDispatcher>(configuration_.get());
   broadphase_ = std::make_unique<btSimpleBroadphase>();
-  solver_ = std::make_unique<btMultiBodyConstraintSolver>();
+  solver_ = std::make_unique<bullet::ContactSolver>();
   world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
                                                       configuration_.get());
   world_->setGravity(bt(scene_.gravity));
@@ -440,12 +459,14 @@ BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
       for (const auto& [y, sy] : collider_softness_)
         if (y != x) link_friction_cfm = std::max(link_friction_cfm, contact_cfm(mix(sx, sy)));
   world_->getSolverInfo().m_frictionCFM = link_friction_cfm;
-  filter_ = std::make_unique<PairFilter>(std::move(excluded), std::move(included), std::move(collider_softness_),
-                                         scene_.friction_cone == FrictionCone::Pyramidal);
-  world_->getPairCache()->setOverlapFilterCallback(filter_.get());
+  std::vector<btCollisionObject*> colliders;
   for (auto& a : articulations_)
-    for (auto& c : a.colliders) c->setUserPointer(filter_.get());
-  for (auto& b : bodies_) b.body->setUserPointer(filter_.get());
+    for (auto& c : a.colliders) colliders.push_back(c.get());
+  for (auto& b : bodies_) colliders.push_back(b.body.get());
+  filter_ = std::make_unique<PairFilter>(std::move(excluded), std::move(included), std::move(collider_softness_),
+                                         scene_.friction_cone == FrictionCone::Pyramidal, colliders);
+  world_->getPairCache()->setOverlapFilterCallback(filter_.get());
+  for (btCollisionObject* c : colliders) c->setUserPointer(filter_.get());
 
   controls_.assign(scene_.servos.size(), 0.0);
   for (const TargetWeld& w : scene_.welds) {

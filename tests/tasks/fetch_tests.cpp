@@ -36,8 +36,10 @@ TEST_P(FetchExperts, PushSucceeds) {
 TEST_P(FetchExperts, PickAndPlaceSucceeds) {
   EXPECT_GE(expert_success_rate("FetchPickAndPlace-v1", 100, GetParam()), 0.90);
 }
+// Single precision scatters the kicks: 0.14-0.22 over seed sets of 100 and 200 episodes, against
+// 0.34-0.43 in double precision (docs/results.md), so its bar sits below that band.
 TEST_P(FetchExperts, SlideSucceeds) {
-  EXPECT_GE(expert_success_rate("FetchSlide-v1", 100, GetParam()), required(0.30, 0.15));
+  EXPECT_GE(expert_success_rate("FetchSlide-v1", 100, GetParam()), required(0.30, 0.10));
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, FetchExperts, ::testing::ValuesIn(physics::backend_names()),

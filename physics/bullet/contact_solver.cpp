@@ -1,0 +1,371 @@
+#include "contact_solver.hpp"
+
+#include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace goalbench::physics::bullet {
+
+namespace {
+
+// A subtree's mass, centre of mass and rotational inertia about it, in world axes.
+struct Composite {
+  btScalar mass;
+  btVector3 com;
+  btMatrix3x3 inertia;
+
+  void add(const Composite& other) {
+    const btScalar total = mass + other.mass;
+    const btVector3 com_total = (mass * com + other.mass * other.com) / total;
+    inertia = inertia + other.inertia + shifted(mass, com - com_total) + shifted(other.mass, other.com - com_total);
+    mass = total;
+    com = com_total;
+  }
+
+ private:
+  // The parallel-axis term of a mass m at offset d.
+  static btMatrix3x3 shifted(btScalar m, const btVector3& d) {
+    const btScalar dd = d.dot(d);
+    return btMatrix3x3(m * (dd - d.x() * d.x()), -m * d.x() * d.y(), -m * d.x() * d.z(),
+                       -m * d.y() * d.x(), m * (dd - d.y() * d.y()), -m * d.y() * d.z(),
+                       -m * d.z() * d.x(), -m * d.z() * d.y(), m * (dd - d.z() * d.z()));
+  }
+};
+
+}  // namespace
+
+bool TreeInertia::applies(const btMultiBody& body) {
+  if (!body.hasFixedBase()) return false;
+  for (int i = 0; i < body.getNumLinks(); ++i) {
+    const btMultibodyLink& link = body.getLink(i);
+    if (link.m_dofCount != 1 || (link.m_collider != nullptr && link.m_collider->isKinematicObject())) return false;
+  }
+  return true;
+}
+
+void TreeInertia::factorise(const btMultiBody& body) {
+  n_ = body.getNumLinks();
+  parent_.resize(n_);
+  offset_.resize(n_);
+  l_.assign(static_cast<std::size_t>(n_) * n_, 0);
+  scratch_.resize(n_);
+  // Each joint's motion as a velocity field v(x) = b + a x (x - c) about its link's centre of mass c.
+  std::vector<btVector3> a(n_), b(n_), c(n_);
+  std::vector<Composite> subtree(n_);
+  for (int i = 0; i < n_; ++i) {
+    const btMultibodyLink& link = body.getLink(i);
+    parent_[i] = link.m_parent;
+    offset_[i] = link.m_dofOffset;
+    const btMatrix3x3& r = link.m_cachedWorldTransform.getBasis();
+    a[i] = r * link.getAxisTop(0);
+    b[i] = r * link.getAxisBottom(0);
+    c[i] = link.m_cachedWorldTransform.getOrigin();
+    subtree[i] = {link.m_mass, c[i], r.scaled(link.m_inertiaLocal) * r.transpose()};
+  }
+  // Bullet numbers a parent before its children, so one backward sweep gathers the subtrees.
+  for (int i = n_ - 1; i >= 0; --i)
+    if (parent_[i] >= 0) subtree[parent_[i]].add(subtree[i]);
+  auto l = [&](int row, int col) -> btScalar& { return l_[static_cast<std::size_t>(row) * n_ + col]; };
+  // M(i, j) for j an ancestor of i (or i): the momentum of i's subtree moving with joint i, as
+  // the generalised force it makes on joint j.
+  for (int i = 0; i < n_; ++i) {
+    const Composite& s = subtree[i];
+    const btVector3 linear = s.mass * (b[i] + a[i].cross(s.com - c[i]));
+    const btVector3 angular = s.inertia * a[i];  // about the subtree's centre of mass
+    for (int j = i; j >= 0; j = parent_[j]) l(i, j) = a[j].dot(angular + (s.com - c[j]).cross(linear)) + b[j].dot(linear);
+  }
+  // M = L^T L, L lower triangular with M's sparsity: a row's entries are its joint's ancestors.
+  for (int k = n_ - 1; k >= 0; --k) {
+    l(k, k) = std::sqrt(l(k, k));
+    for (int i = parent_[k]; i >= 0; i = parent_[i]) l(k, i) /= l(k, k);
+    for (int i = parent_[k]; i >= 0; i = parent_[i])
+      for (int j = i; j >= 0; j = parent_[j]) l(i, j) -= l(k, i) * l(k, j);
+  }
+}
+
+void TreeInertia::solve(const btScalar* force, btScalar* out) const {
+  auto l = [&](int row, int col) { return l_[static_cast<std::size_t>(row) * n_ + col]; };
+  btScalar* y = scratch_.data();
+  for (int k = 0; k < n_; ++k) y[k] = force[6 + offset_[k]];
+  // L^T y = f, from the leaves up; then L x = y, from the root down.
+  for (int k = n_ - 1; k >= 0; --k) {
+    y[k] /= l(k, k);
+    for (int i = parent_[k]; i >= 0; i = parent_[i]) y[i] -= l(k, i) * y[k];
+  }
+  std::fill(out, out + 6, btScalar(0));
+  for (int k = 0; k < n_; ++k) {
+    btScalar s = y[k];
+    for (int i = parent_[k]; i >= 0; i = parent_[i]) s -= l(k, i) * out[6 + offset_[i]];
+    out[6 + offset_[k]] = s / l(k, k);
+  }
+}
+
+const TreeInertia* ContactSolver::inertia_of(btMultiBody* body) {
+  for (int i = 0; i < inertias_used_; ++i)
+    if (inertias_[i].first == body) return &inertias_[i].second;
+  if (!TreeInertia::applies(*body)) return nullptr;
+  if (inertias_used_ == static_cast<int>(inertias_.size())) inertias_.emplace_back();
+  auto& [owner, inertia] = inertias_[inertias_used_++];
+  owner = body;
+  inertia.factorise(*body);
+  return &inertia;
+}
+
+bool ContactSolver::takes_fast_path(const btPersistentManifold& manifold) {
+  for (const btCollisionObject* o : {manifold.getBody0(), manifold.getBody1()})
+    if (const btMultiBodyLinkCollider* link = btMultiBodyLinkCollider::upcast(o))
+      if (inertia_of(link->m_multiBody) == nullptr) return false;
+  // Rolling friction keeps Bullet's own rows.
+  for (int j = 0; j < manifold.getNumContacts(); ++j)
+    if (manifold.getContactPoint(j).m_combinedRollingFriction > 0) return false;
+  return true;
+}
+
+void ContactSolver::convertContacts(btPersistentManifold** manifolds, int count, const btContactSolverInfo& info) {
+  inertias_used_ = 0;  // the trees moved since the last step
+  for (int i = 0; i < count; ++i) {
+    btPersistentManifold* manifold = manifolds[i];
+    if (!btMultiBodyLinkCollider::upcast(manifold->getBody0()) && !btMultiBodyLinkCollider::upcast(manifold->getBody1()))
+      convertContact(manifold, info);
+    else if (takes_fast_path(*manifold))
+      convert_link_contact(manifold, info);
+    else
+      convertMultiBodyContact(manifold, info);
+  }
+  convert_constraint_rows(info);
+}
+
+// As btMultiBodyConstraintSolver::convertMultiBodyContact, without rolling friction.
+void ContactSolver::convert_link_contact(btPersistentManifold* manifold, const btContactSolverInfo& info) {
+  auto* object0 = const_cast<btCollisionObject*>(manifold->getBody0());
+  auto* object1 = const_cast<btCollisionObject*>(manifold->getBody1());
+  const bool two_directions = info.m_solverMode & SOLVER_USE_2_FRICTION_DIRECTIONS;
+  int spinning_rows_left = 4;  // Bullet gives a manifold's first four points spinning friction
+  for (int j = 0; j < manifold->getNumContacts(); ++j) {
+    btManifoldPoint& cp = manifold->getContactPoint(j);
+    if (cp.getDistance() > manifold->getContactProcessingThreshold()) {
+      cp.m_appliedImpulse = 0;  // no warm start for a point that comes back
+      cp.m_prevRHS = 0;
+      continue;
+    }
+    const int normal_index = m_multiBodyNormalContactConstraints.size();
+    add_row(m_multiBodyNormalContactConstraints, RowKind::Normal, cp.m_normalWorldOnB, manifold, cp, -1,
+            cp.m_combinedFriction, info)
+        .m_frictionIndex = m_multiBodyFrictionContactConstraints.size();
+    btPlaneSpace1(cp.m_normalWorldOnB, cp.m_lateralFrictionDir1, cp.m_lateralFrictionDir2);
+    cp.m_lateralFrictionDir1.normalize();
+    cp.m_lateralFrictionDir2.normalize();
+    if (spinning_rows_left > 0) {
+      if (cp.m_combinedSpinningFriction > 0)
+        add_row(m_multiBodySpinningFrictionContactConstraints, RowKind::Spinning, cp.m_normalWorldOnB, manifold, cp,
+                normal_index, cp.m_combinedSpinningFriction, info);
+      --spinning_rows_left;
+    }
+    const bool cached = (info.m_solverMode & SOLVER_ENABLE_FRICTION_DIRECTION_CACHING) &&
+                        (cp.m_contactPointFlags & BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED);
+    for (int d = 0; d < (two_directions ? 2 : 1); ++d) {
+      btVector3& direction = d == 0 ? cp.m_lateralFrictionDir1 : cp.m_lateralFrictionDir2;
+      if (!cached) {
+        applyAnisotropicFriction(object0, direction, btCollisionObject::CF_ANISOTROPIC_FRICTION);
+        applyAnisotropicFriction(object1, direction, btCollisionObject::CF_ANISOTROPIC_FRICTION);
+      }
+      add_row(m_multiBodyFrictionContactConstraints, RowKind::Friction, direction, manifold, cp, normal_index,
+              cp.m_combinedFriction, info);
+    }
+    if (!cached && two_directions && (info.m_solverMode & SOLVER_DISABLE_VELOCITY_DEPENDENT_FRICTION_DIRECTION))
+      cp.m_contactPointFlags |= BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
+    if (cached) {
+      // Bullet drops the normal row's warm-start impulse here (its velocity change stays applied).
+      btMultiBodySolverConstraint& normal = m_multiBodyNormalContactConstraints[normal_index];
+      normal.m_appliedImpulse = 0;
+      normal.m_appliedPushImpulse = 0;
+    }
+  }
+}
+
+// As btMultiBodyConstraintSolver's add*Constraint and setup*Constraint, with M^-1 J^T from the
+// factorised inertia.
+btMultiBodySolverConstraint& ContactSolver::add_row(btMultiBodyConstraintArray& rows, RowKind kind,
+                                                     const btVector3& direction, btPersistentManifold* manifold,
+                                                     btManifoldPoint& cp, int friction_index, btScalar friction,
+                                                     const btContactSolverInfo& info) {
+  const auto* link0 = btMultiBodyLinkCollider::upcast(manifold->getBody0());
+  const auto* link1 = btMultiBodyLinkCollider::upcast(manifold->getBody1());
+  const btScalar dt = info.m_timeStep;
+  btMultiBodySolverConstraint& row = rows.expandNonInitializing();
+  row.m_orgConstraint = nullptr;
+  row.m_orgDofIndex = -1;
+  row.m_frictionIndex = friction_index;
+  row.m_multiBodyA = link0 ? link0->m_multiBody : nullptr;
+  row.m_multiBodyB = link1 ? link1->m_multiBody : nullptr;
+  row.m_linkA = link0 ? link0->m_link : -1;
+  row.m_linkB = link1 ? link1->m_link : -1;
+  row.m_solverBodyIdA = link0 ? -1 : getOrInitSolverBody(*const_cast<btCollisionObject*>(manifold->getBody0()), dt);
+  row.m_solverBodyIdB = link1 ? -1 : getOrInitSolverBody(*const_cast<btCollisionObject*>(manifold->getBody1()), dt);
+  row.m_originalContactPoint = &cp;
+
+  // Softness: cfm = 1 / (dt kp + kd), erp = dt kp / (dt kp + kd), per row kind as Bullet has it.
+  btScalar cfm = info.m_globalCfm, erp = info.m_erp2;
+  if (kind == RowKind::Friction) {
+    cfm = info.m_frictionCFM;
+    erp = info.m_frictionERP;
+  } else if (kind == RowKind::Normal) {
+    if (cp.m_contactPointFlags & (BT_CONTACT_FLAG_HAS_CONTACT_CFM | BT_CONTACT_FLAG_HAS_CONTACT_ERP)) {
+      if (cp.m_contactPointFlags & BT_CONTACT_FLAG_HAS_CONTACT_CFM) cfm = cp.m_contactCFM;
+      if (cp.m_contactPointFlags & BT_CONTACT_FLAG_HAS_CONTACT_ERP) erp = cp.m_contactERP;
+    } else if (cp.m_contactPointFlags & BT_CONTACT_FLAG_CONTACT_STIFFNESS_DAMPING) {
+      const btScalar denom = std::max<btScalar>(dt * cp.m_combinedContactStiffness1 + cp.m_combinedContactDamping1, SIMD_EPSILON);
+      cfm = 1 / denom;
+      erp = dt * cp.m_combinedContactStiffness1 / denom;
+    }
+  }
+  if (kind != RowKind::Spinning) cfm /= dt;
+
+  btScalar velocity = 0;
+  const btScalar denom = setup_side(row, kind, true, direction, cp, info, velocity) +
+                         setup_side(row, kind, false, direction, cp, info, velocity) + cfm;
+  row.m_jacDiagABInv = denom > SIMD_EPSILON ? info.m_sor / denom : 0;  // 0 drops a singular row
+  row.m_friction = friction;
+
+  btScalar velocity_error = -velocity, positional_error = 0;
+  if (kind == RowKind::Normal) {
+    velocity_error += std::max<btScalar>(0, restitutionCurve(velocity, cp.m_combinedRestitution, info.m_restitutionVelocityThreshold));
+    const btScalar distance = cp.getDistance() + info.m_linearSlop;
+    if (distance > 0)
+      velocity_error -= distance / dt;  // speculative: close the gap within the step, no more
+    else
+      positional_error = -distance * erp / dt;
+    row.m_lowerLimit = 0;
+    row.m_upperLimit = 1e10f;
+  } else {
+    if (kind == RowKind::Friction && (cp.m_contactPointFlags & BT_CONTACT_FLAG_FRICTION_ANCHOR))
+      positional_error = -(cp.getPositionWorldOnA() - cp.getPositionWorldOnB()).dot(direction) * erp / dt;
+    row.m_lowerLimit = -friction;
+    row.m_upperLimit = friction;
+  }
+  row.m_rhs = (positional_error + velocity_error) * row.m_jacDiagABInv;
+  row.m_rhsPenetration = 0;
+  row.m_cfm = cfm * row.m_jacDiagABInv;
+  row.m_appliedImpulse = 0;
+  row.m_appliedPushImpulse = 0;
+  // A normal row starts from its last impulse, scaled to the new right-hand side, while that is
+  // within a factor of two of the last one.
+  if (kind == RowKind::Normal && (info.m_solverMode & SOLVER_USE_ARTICULATED_WARMSTARTING) &&
+      std::abs(cp.m_prevRHS) > 1e-5 && cp.m_prevRHS < 2 * row.m_rhs && row.m_rhs < 2 * cp.m_prevRHS) {
+    const btScalar impulse = std::max<btScalar>(0, cp.m_appliedImpulse / cp.m_prevRHS * row.m_rhs * info.m_articulatedWarmstartingFactor);
+    if (impulse != 0) warm_start(row, impulse);
+  }
+  return row;
+}
+
+btScalar ContactSolver::setup_side(btMultiBodySolverConstraint& row, RowKind kind, bool side_a,
+                                   const btVector3& direction, const btManifoldPoint& cp,
+                                   const btContactSolverInfo& info, btScalar& velocity) {
+  const bool linear = kind != RowKind::Spinning;
+  const btVector3 n = side_a ? direction : -direction;
+  const btVector3& point = side_a ? cp.getPositionWorldOnA() : cp.getPositionWorldOnB();
+  btVector3& torque_axis = side_a ? row.m_relpos1CrossNormal : row.m_relpos2CrossNormal;
+  btVector3& row_normal = side_a ? row.m_contactNormal1 : row.m_contactNormal2;
+  row_normal = linear ? n : btVector3(0, 0, 0);
+
+  if (btMultiBody* body = side_a ? row.m_multiBodyA : row.m_multiBodyB) {
+    const int link = side_a ? row.m_linkA : row.m_linkB;
+    const btVector3 origin = link < 0 ? body->getBasePos() : body->getLink(link).m_cachedWorldTransform.getOrigin();
+    torque_axis = linear ? (point - origin).cross(n) : n;
+    const int ndof = body->getNumDofs() + 6;
+    int& velocity_index = side_a ? row.m_deltaVelAindex : row.m_deltaVelBindex;
+    velocity_index = body->getCompanionId();
+    if (velocity_index < 0) {
+      velocity_index = m_data.m_deltaVelocities.size();
+      body->setCompanionId(velocity_index);
+      m_data.m_deltaVelocities.resize(velocity_index + ndof);
+    }
+    int& jacobian_index = side_a ? row.m_jacAindex : row.m_jacBindex;
+    jacobian_index = m_data.m_jacobians.size();
+    m_data.m_jacobians.resize(jacobian_index + ndof);
+    m_data.m_deltaVelocitiesUnitImpulse.resize(jacobian_index + ndof);
+    btScalar* jacobian = &m_data.m_jacobians[jacobian_index];
+    if (linear)
+      body->fillContactJacobianMultiDof(link, point, n, jacobian, m_data.scratch_r, m_data.scratch_v, m_data.scratch_m);
+    else
+      body->fillConstraintJacobianMultiDof(link, point, n, btVector3(0, 0, 0), jacobian, m_data.scratch_r,
+                                           m_data.scratch_v, m_data.scratch_m);
+    btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
+    inertia_of(body)->solve(jacobian, delta);
+    btScalar denom = 0;
+    const btScalar* qdot = body->getVelocityVector();
+    for (int i = 0; i < ndof; ++i) {
+      denom += jacobian[i] * delta[i];
+      velocity += qdot[i] * jacobian[i];
+    }
+    return denom;
+  }
+
+  btSolverBody& solver_body = m_tmpSolverBodyPool[side_a ? row.m_solverBodyIdA : row.m_solverBodyIdB];
+  const btRigidBody* rb = solver_body.m_originalBody;
+  const btVector3 rel_pos = point - solver_body.getWorldTransform().getOrigin();
+  torque_axis = linear ? rel_pos.cross(n) : n;
+  btVector3& angular = side_a ? row.m_angularComponentA : row.m_angularComponentB;
+  angular = rb ? rb->getInvInertiaTensorWorld() * torque_axis * rb->getAngularFactor() : btVector3(0, 0, 0);
+  if (!rb) return 0;
+  if (linear) {
+    // The velocity at the step's end without contacts, as Bullet takes it for these rows.
+    const btScalar dt = info.m_timeStep;
+    velocity += (rb->getVelocityInLocalPoint(rel_pos) + (rb->getTotalTorque() * rb->getInvInertiaTensorWorld() * dt).cross(rel_pos) +
+                 rb->getTotalForce() * rb->getInvMass() * dt)
+                    .dot(n);
+  } else {
+    velocity += torque_axis.dot(solver_body.m_angularVelocity);
+  }
+  return (linear ? rb->getInvMass() : 0) + angular.dot(torque_axis);
+}
+
+void ContactSolver::warm_start(btMultiBodySolverConstraint& row, btScalar impulse) {
+  row.m_appliedImpulse = impulse;
+  if (btMultiBody* body = row.m_multiBodyA) {
+    btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
+    body->applyDeltaVeeMultiDof2(delta, impulse);
+    applyDeltaVee(delta, impulse, row.m_deltaVelAindex, body->getNumDofs() + 6);
+  } else if (const btRigidBody* rb = m_tmpSolverBodyPool[row.m_solverBodyIdA].m_originalBody) {
+    btSolverBody& solver_body = m_tmpSolverBodyPool[row.m_solverBodyIdA];
+    solver_body.internalApplyImpulse(row.m_contactNormal1 * solver_body.internalGetInvMass() * rb->getLinearFactor(),
+                                     row.m_angularComponentA, impulse);
+  }
+  if (btMultiBody* body = row.m_multiBodyB) {
+    btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[row.m_jacBindex];
+    body->applyDeltaVeeMultiDof2(delta, impulse);
+    applyDeltaVee(delta, impulse, row.m_deltaVelBindex, body->getNumDofs() + 6);
+  } else if (const btRigidBody* rb = m_tmpSolverBodyPool[row.m_solverBodyIdB].m_originalBody) {
+    btSolverBody& solver_body = m_tmpSolverBodyPool[row.m_solverBodyIdB];
+    solver_body.internalApplyImpulse(-row.m_contactNormal2 * solver_body.internalGetInvMass() * rb->getLinearFactor(),
+                                     -row.m_angularComponentB, -impulse);
+  }
+}
+
+// The multibody constraints' own rows and their warm start, the rest of Bullet's convertContacts.
+void ContactSolver::convert_constraint_rows(const btContactSolverInfo& info) {
+  for (int i = 0; i < m_tmpNumMultiBodyConstraints; ++i) {
+    m_data.m_solverBodyPool = &m_tmpSolverBodyPool;
+    m_data.m_fixedBodyId = m_fixedBodyId;
+    m_tmpMultiBodyConstraints[i]->createConstraintRows(m_multiBodyNonContactConstraints, m_data, info);
+  }
+  const bool warm = info.m_solverMode & SOLVER_USE_ARTICULATED_WARMSTARTING;
+  for (int i = 0; i < m_multiBodyNonContactConstraints.size(); ++i) {
+    btMultiBodySolverConstraint& row = m_multiBodyNonContactConstraints[i];
+    row.m_appliedImpulse =
+        warm ? row.m_orgConstraint->getAppliedImpulse(row.m_orgDofIndex) * info.m_articulatedWarmstartingFactor : 0;
+    if (row.m_appliedImpulse == 0) continue;
+    for (const bool side_a : {true, false}) {
+      btMultiBody* body = side_a ? row.m_multiBodyA : row.m_multiBodyB;
+      if (body == nullptr) continue;
+      btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[side_a ? row.m_jacAindex : row.m_jacBindex];
+      body->applyDeltaVeeMultiDof2(delta, row.m_appliedImpulse);
+      applyDeltaVee(delta, row.m_appliedImpulse, side_a ? row.m_deltaVelAindex : row.m_deltaVelBindex,
+                    body->getNumDofs() + 6);
+    }
+  }
+}
+
+}  // namespace goalbench::physics::bullet

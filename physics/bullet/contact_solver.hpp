@@ -1,0 +1,62 @@
+// Bullet's multibody contact solver with the contact rows' M^-1 J^T from one factorisation of each
+// tree's joint-space inertia per physics step.
+//
+// Bullet sets up every contact row (normal, two friction, spinning) with
+// btMultiBody::calcAccelerationDeltasMultiDof: an articulated-body pass over the whole tree per
+// row and per side. On the 24-joint hand, with contacts between two fingers of the one tree, that
+// was a quarter of the step. Here the tree's mass matrix is built once per step (composite rigid
+// bodies) and factorised with the tree's own sparsity (L^T L, Featherstone's RBDA §6.5), so a row
+// costs two sweeps over its links' ancestors. Everything else about the rows is Bullet's: the
+// same directions, softness, restitution, warm start and bounds.
+#pragma once
+
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+
+#include <utility>
+#include <vector>
+
+namespace goalbench::physics::bullet {
+
+// The joint-space inertia of a fixed-base tree of one-dof joints at its links' current frames.
+class TreeInertia {
+ public:
+  // Whether the factorisation covers `body` (else its rows take Bullet's own path).
+  static bool applies(const btMultiBody& body);
+  // Builds and factorises M at the links' cached world transforms (current within a step).
+  void factorise(const btMultiBody& body);
+  // out = M^-1 force, in Bullet's layout: 6 base entries (0 for the fixed base), then the joints'.
+  void solve(const btScalar* force, btScalar* out) const;
+
+ private:
+  int n_ = 0;
+  std::vector<int> parent_;    // each joint's parent joint, -1 at the base
+  std::vector<int> offset_;    // each joint's place in the velocity vector, after the 6 base entries
+  std::vector<btScalar> l_;    // L, n x n, only each row's ancestors and diagonal used
+  mutable std::vector<btScalar> scratch_;
+};
+
+class ContactSolver final : public btMultiBodyConstraintSolver {
+ protected:
+  void convertContacts(btPersistentManifold** manifolds, int count, const btContactSolverInfo& info) override;
+
+ private:
+  enum class RowKind { Normal, Friction, Spinning };
+  // The factorised inertia of `body` for this step, or nullptr where Bullet's path applies.
+  const TreeInertia* inertia_of(btMultiBody* body);
+  bool takes_fast_path(const btPersistentManifold& manifold);
+  void convert_link_contact(btPersistentManifold* manifold, const btContactSolverInfo& info);
+  btMultiBodySolverConstraint& add_row(btMultiBodyConstraintArray& rows, RowKind kind, const btVector3& direction,
+                                       btPersistentManifold* manifold, btManifoldPoint& point, int friction_index,
+                                       btScalar friction, const btContactSolverInfo& info);
+  // Jacobian, M^-1 J^T and the row's velocity on one side; returns J M^-1 J^T of that side.
+  btScalar setup_side(btMultiBodySolverConstraint& row, RowKind kind, bool side_a, const btVector3& direction,
+                      const btManifoldPoint& point, const btContactSolverInfo& info, btScalar& velocity);
+  void warm_start(btMultiBodySolverConstraint& row, btScalar impulse);
+  void convert_constraint_rows(const btContactSolverInfo& info);
+
+  std::vector<std::pair<const btMultiBody*, TreeInertia>> inertias_;  // this step's, by body
+  int inertias_used_ = 0;
+};
+
+}  // namespace goalbench::physics::bullet

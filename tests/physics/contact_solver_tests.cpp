@@ -1,0 +1,75 @@
+// The contact solver's M^-1 J^T against Bullet's own articulated-body pass, on a branching tree.
+#include "contact_solver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <random>
+
+namespace goalbench::physics::bullet {
+namespace {
+
+// A fixed-base tree of revolute and prismatic joints with random axes, offsets, masses and
+// inertias, at random joint positions.
+std::unique_ptr<btMultiBody> random_tree(std::mt19937& rng) {
+  const int parents[] = {-1, 0, 1, 2, 1, 4, -1, 6, 7, 7};
+  const int n = static_cast<int>(std::size(parents));
+  std::uniform_real_distribution<double> u(-1, 1), positive(0.2, 1.5);
+  auto vec = [&] { return btVector3(u(rng), u(rng), u(rng)); };
+  auto body = std::make_unique<btMultiBody>(n, 0, btVector3(0, 0, 0), true, false);
+  for (int i = 0; i < n; ++i) {
+    const btVector3 inertia = 0.01 * btVector3(positive(rng), positive(rng), positive(rng));
+    const btQuaternion rotation(vec().normalized(), u(rng) * SIMD_PI);
+    if (i % 3 == 2)
+      body->setupPrismatic(i, positive(rng), inertia, parents[i], rotation, vec().normalized(), 0.1 * vec(), 0.1 * vec(), true);
+    else
+      body->setupRevolute(i, positive(rng), inertia, parents[i], rotation, vec().normalized(), 0.1 * vec(), 0.1 * vec(), true);
+  }
+  body->finalizeMultiDof();
+  for (int i = 0; i < n; ++i) body->setJointPos(i, u(rng));
+  return body;
+}
+
+TEST(ContactSolver, TreeInertiaSolvesAsBulletsArticulatedBodyPass) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 5; ++trial) {
+    auto body = random_tree(rng);
+    ASSERT_TRUE(TreeInertia::applies(*body));
+    btAlignedObjectArray<btQuaternion> rotations;
+    btAlignedObjectArray<btVector3> origins;
+    body->forwardKinematics(rotations, origins);
+    btAlignedObjectArray<btScalar> scratch_r;
+    btAlignedObjectArray<btVector3> scratch_v;
+    btAlignedObjectArray<btMatrix3x3> scratch_m;
+    body->computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.002, scratch_r, scratch_v, scratch_m, false, false, false);
+    TreeInertia inertia;
+    inertia.factorise(*body);
+
+    const int size = 6 + body->getNumDofs();
+    for (int k = 0; k < 4; ++k) {
+      std::vector<btScalar> force(size), ours(size), bullets(size);
+      for (int i = 6; i < size; ++i) force[i] = u(rng);
+      inertia.solve(force.data(), ours.data());
+      body->calcAccelerationDeltasMultiDof(force.data(), bullets.data(), scratch_r, scratch_v);
+      for (int i = 0; i < size; ++i) EXPECT_NEAR(ours[i], bullets[i], 1e-9 * (1 + std::abs(bullets[i]))) << "entry " << i;
+    }
+  }
+}
+
+TEST(ContactSolver, FloatingBasesAndMultiDofJointsKeepBulletsPath) {
+  btMultiBody floating(1, 1.0, btVector3(1, 1, 1), false, false);
+  floating.setupRevolute(0, 1.0, btVector3(1, 1, 1), -1, btQuaternion::getIdentity(), btVector3(0, 0, 1),
+                         btVector3(0, 0, 0), btVector3(0, 0, 0), true);
+  floating.finalizeMultiDof();
+  EXPECT_FALSE(TreeInertia::applies(floating));
+
+  btMultiBody spherical(1, 0, btVector3(0, 0, 0), true, false);
+  spherical.setupSpherical(0, 1.0, btVector3(1, 1, 1), -1, btQuaternion::getIdentity(), btVector3(0, 0, 0),
+                           btVector3(0, 0, 0.1), true);
+  spherical.finalizeMultiDof();
+  EXPECT_FALSE(TreeInertia::applies(spherical));
+}
+
+}  // namespace
+}  // namespace goalbench::physics::bullet
