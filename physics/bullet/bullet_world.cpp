@@ -240,6 +240,16 @@ struct BodyData {
 class PairFilter;
 class PairDispatcher;
 
+// Bullet's multibody world without its prediction of every link's pose at the step's end, which
+// only continuous collision detection reads (the dispatcher here is discrete).
+class MultiBodyWorld final : public btMultiBodyDynamicsWorld {
+ public:
+  using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
+
+ protected:
+  void predictUnconstraintMotion(btScalar dt) override { btDiscreteDynamicsWorld::predictUnconstraintMotion(dt); }
+};
+
 class BulletWorld final : public World {
  public:
   explicit BulletWorld(const Scene& scene);
@@ -283,7 +293,7 @@ class BulletWorld final : public World {
   std::unique_ptr<PairDispatcher> dispatcher_;
   std::unique_ptr<btSimpleBroadphase> broadphase_;
   std::unique_ptr<bullet::ContactSolver> solver_;
-  std::unique_ptr<btMultiBodyDynamicsWorld> world_;
+  std::unique_ptr<MultiBodyWorld> world_;
   std::unique_ptr<PairFilter> filter_;
   std::unordered_map<const btCollisionObject*, ContactSoftness> collider_softness_;  // until filter_ holds it
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
@@ -419,8 +429,8 @@ BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
   dispatcher_ = std::make_unique<PairDispatcher>(configuration_.get());
   broadphase_ = std::make_unique<btSimpleBroadphase>();
   solver_ = std::make_unique<bullet::ContactSolver>();
-  world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
-                                                      configuration_.get());
+  world_ = std::make_unique<MultiBodyWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
+                                             configuration_.get());
   world_->setGravity(bt(scene_.gravity));
   world_->setForceUpdateAllAabbs(false);  // static bodies never move: no box updates for them
   btContactSolverInfo& info = world_->getSolverInfo();

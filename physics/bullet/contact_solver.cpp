@@ -1,5 +1,7 @@
 #include "contact_solver.hpp"
 
+#include "drive_constraints.hpp"
+
 #include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
@@ -349,7 +351,9 @@ void ContactSolver::convert_constraint_rows(const btContactSolverInfo& info) {
   for (int i = 0; i < m_tmpNumMultiBodyConstraints; ++i) {
     m_data.m_solverBodyPool = &m_tmpSolverBodyPool;
     m_data.m_fixedBodyId = m_fixedBodyId;
-    m_tmpMultiBodyConstraints[i]->createConstraintRows(m_multiBodyNonContactConstraints, m_data, info);
+    btMultiBodyConstraint* constraint = m_tmpMultiBodyConstraints[i];
+    if (auto* ours = dynamic_cast<StepStartRows*>(constraint)) ours->use_inertia(inertia_of(constraint->getMultiBodyA()));
+    constraint->createConstraintRows(m_multiBodyNonContactConstraints, m_data, info);
   }
   const bool warm = info.m_solverMode & SOLVER_USE_ARTICULATED_WARMSTARTING;
   for (int i = 0; i < m_multiBodyNonContactConstraints.size(); ++i) {

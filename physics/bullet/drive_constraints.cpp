@@ -68,10 +68,50 @@ double StepStartRows::start_velocity(const btMultiBodySolverConstraint& row, con
   return v;
 }
 
+btScalar StepStartRows::fill_row(btMultiBodySolverConstraint& row, btMultiBodyJacobianData& data,
+                                 const btScalar* jacobian, btScalar lower, btScalar upper) const {
+  row.m_multiBodyA = m_bodyA;
+  row.m_multiBodyB = nullptr;
+  row.m_linkA = m_linkA;
+  row.m_linkB = -1;
+  const int ndof = m_bodyA->getNumDofs() + 6;
+  row.m_deltaVelAindex = m_bodyA->getCompanionId();
+  if (row.m_deltaVelAindex < 0) {
+    row.m_deltaVelAindex = data.m_deltaVelocities.size();
+    m_bodyA->setCompanionId(row.m_deltaVelAindex);
+    data.m_deltaVelocities.resize(row.m_deltaVelAindex + ndof);
+  }
+  row.m_jacAindex = data.m_jacobians.size();
+  data.m_jacobians.resize(row.m_jacAindex + ndof);
+  data.m_deltaVelocitiesUnitImpulse.resize(row.m_jacAindex + ndof);
+  btScalar* jac = &data.m_jacobians[row.m_jacAindex];
+  std::copy(jacobian, jacobian + ndof, jac);
+  btScalar* delta = &data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
+  if (inertia_ != nullptr)
+    inertia_->solve(jac, delta);
+  else
+    m_bodyA->calcAccelerationDeltasMultiDof(jac, delta, data.scratch_r, data.scratch_v);
+  btScalar inverse_inertia = 0, velocity = 0;
+  const btScalar* qdot = m_bodyA->getVelocityVector();
+  for (int i = 0; i < ndof; ++i) {
+    inverse_inertia += jac[i] * delta[i];
+    velocity += jac[i] * qdot[i];
+  }
+  row.m_jacDiagABInv = inverse_inertia > SIMD_EPSILON ? 1 / inverse_inertia : 0;  // 0 drops a row the tree cannot move along
+  row.m_friction = 0;
+  row.m_appliedImpulse = 0;
+  row.m_appliedPushImpulse = 0;
+  row.m_rhs = -velocity * row.m_jacDiagABInv;
+  row.m_rhsPenetration = 0;
+  row.m_cfm = 0;
+  row.m_lowerLimit = lower;
+  row.m_upperLimit = upper;
+  return velocity;
+}
+
 void StepStartRows::add_limit_rows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
                                    const btContactSolverInfo& info, int first, double x, double x_dot0,
                                    const std::array<double, 2>& range, const Softness& softness) {
-  const btVector3 zero(0, 0, 0);
   for (int side = 0; side < 2; ++side) {
     // The row coordinate s = +-(x - bound) is negative while the bound is passed.
     const double sign = side == 0 ? 1.0 : -1.0;
@@ -79,8 +119,7 @@ void StepStartRows::add_limit_rows(btMultiBodyConstraintArray& rows, btMultiBody
     if (s >= 0) continue;
     btMultiBodySolverConstraint& row = rows.expandNonInitializing();
     init_row(row, this, first + side, data);
-    const btScalar free_velocity = fillMultiBodyConstraint(row, data, jacobianA(first + side), nullptr, zero, zero,
-                                                           zero, zero, 0, info, 0, kUnbounded);
+    const btScalar free_velocity = fill_row(row, data, jacobianA(first + side), 0, kUnbounded);
     const double s_dot0 = sign * x_dot0;
     set_soft_target(row, free_velocity, s_dot0 + info.m_timeStep * reference_acceleration(softness, s, s_dot0),
                     softness.impedance);
@@ -143,7 +182,6 @@ void SoftWeldConstraint::createConstraintRows(btMultiBodyConstraintArray& rows, 
   if (rotation_error.getW() < 0) rotation_error = -rotation_error;  // the short way round
   const btVector3 angular_error = rotation_error.getAxis() * rotation_error.getAngle();
   const btScalar dt = info.m_timeStep;
-  const btVector3 zero(0, 0, 0);
   const int first = rows.size();
   double free_velocity[6], inverse_inertia[6];
   fill_jacobians(pivot);
@@ -151,12 +189,7 @@ void SoftWeldConstraint::createConstraintRows(btMultiBodyConstraintArray& rows, 
   for (int i = 0; i < 6; ++i) {
     btMultiBodySolverConstraint& row = rows.expandNonInitializing();
     init_row(row, this, i, data);
-    btVector3 axis(0, 0, 0);
-    axis[i % 3] = 1;
-    free_velocity[i] = i >= 3 ? fillMultiBodyConstraint(row, data, &jacobians_[i * width], nullptr, axis, zero, pivot,
-                                                         pivot, 0, info, -kUnbounded, kUnbounded, true)
-                              : fillMultiBodyConstraint(row, data, &jacobians_[i * width], nullptr, zero, axis, pivot,
-                                                         pivot, 0, info, -kUnbounded, kUnbounded);
+    free_velocity[i] = fill_row(row, data, &jacobians_[i * width], -kUnbounded, kUnbounded);
     // Bullet stores 0 for a row the link cannot move along (a singular pose).
     inverse_inertia[i] = row.m_jacDiagABInv > 0 ? 1.0 / row.m_jacDiagABInv : 0.0;
   }
@@ -204,7 +237,6 @@ JointDrivesConstraint::JointDrivesConstraint(btMultiBody* body, std::vector<Join
 
 void JointDrivesConstraint::createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
                                                  const btContactSolverInfo& info) {
-  const btVector3 zero(0, 0, 0);
   const btScalar dt = info.m_timeStep;
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     const Joint& joint = joints_[j];
@@ -213,8 +245,7 @@ void JointDrivesConstraint::createConstraintRows(btMultiBodyConstraintArray& row
     if (joint.damping > 0 || joint.armature > 0) {
       btMultiBodySolverConstraint& row = rows.expandNonInitializing();
       init_row(row, this, base_row, data);
-      const btScalar free_velocity = fillMultiBodyConstraint(row, data, jacobianA(base_row), nullptr, zero, zero, zero,
-                                                             zero, 0, info, -kUnbounded, kUnbounded);
+      const btScalar free_velocity = fill_row(row, data, jacobianA(base_row), -kUnbounded, kUnbounded);
       // A soft row with compliance R = 1 / (c dt + a) towards v* = a v0 / (c dt + a); m_jacDiagABInv
       // holds 1 / A, A the row's inverse effective inertia.
       const double stiffness = joint.damping * dt + joint.armature;
@@ -230,8 +261,7 @@ void JointDrivesConstraint::createConstraintRows(btMultiBodyConstraintArray& row
       btMultiBodySolverConstraint& row = rows.expandNonInitializing();
       init_row(row, this, base_row + 3, data);
       const btScalar bound = joint.friction_loss * dt;
-      const btScalar free_velocity = fillMultiBodyConstraint(row, data, jacobianA(base_row + 3), nullptr, zero, zero,
-                                                             zero, zero, 0, info, -bound, bound);
+      const btScalar free_velocity = fill_row(row, data, jacobianA(base_row + 3), -bound, bound);
       row.m_rhs = -free_velocity * row.m_jacDiagABInv;
       row.m_rhsPenetration = 0;
       row.m_cfm = 0;

@@ -8,6 +8,7 @@
 // d the impedance. So a stiff force the row opposes (gravity, a servo) leaks in only by (1 - d).
 #pragma once
 
+#include "contact_solver.hpp"
 #include "goalbench/physics/scene.hpp"
 
 #include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
@@ -31,8 +32,15 @@ class StepStartRows : public btMultiBodyConstraint {
   int getIslandIdA() const override { return island_of(m_bodyA); }
   int getIslandIdB() const override { return island_of(m_bodyA); }
   void debugDraw(btIDebugDraw*) override {}
+  // This step's factorised inertia of the tree, from the solver before it asks for the rows;
+  // nullptr leaves M^-1 J^T to Bullet's articulated-body pass.
+  void use_inertia(const TreeInertia* inertia) { inertia_ = inertia; }
 
  protected:
+  // Fills a row of this tree with Jacobian `jacobian`, its M^-1 J^T and its bounds; returns the
+  // row's velocity without it. The caller sets the right-hand side and softness.
+  btScalar fill_row(btMultiBodySolverConstraint& row, btMultiBodyJacobianData& data, const btScalar* jacobian,
+                    btScalar lower, btScalar upper) const;
   // The row's velocity at the step's start, from the Jacobian filled into `row`.
   double start_velocity(const btMultiBodySolverConstraint& row, const btMultiBodyJacobianData& data) const;
   // Soft unilateral rows keeping a coordinate x (rate x_dot0 at the step's start) inside `range`,
@@ -40,6 +48,7 @@ class StepStartRows : public btMultiBodyConstraint {
   void add_limit_rows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data, const btContactSolverInfo& info,
                       int first, double x, double x_dot0, const std::array<double, 2>& range, const Softness& softness);
   std::vector<btScalar> start_qdot_;
+  const TreeInertia* inertia_ = nullptr;
 };
 
 // Six rows (3 linear, 3 angular, world axes) pulling a point and frame of a link to a target.
