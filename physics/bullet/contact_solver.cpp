@@ -10,33 +10,21 @@
 
 namespace goalbench::physics::bullet {
 
-namespace {
+void TreeInertia::Composite::add(const Composite& other) {
+  const btScalar total = mass + other.mass;
+  const btVector3 com_total = (mass * com + other.mass * other.com) / total;
+  inertia = inertia + other.inertia + shifted(mass, com - com_total) + shifted(other.mass, other.com - com_total);
+  mass = total;
+  com = com_total;
+}
 
-// A subtree's mass, centre of mass and rotational inertia about it, in world axes.
-struct Composite {
-  btScalar mass;
-  btVector3 com;
-  btMatrix3x3 inertia;
-
-  void add(const Composite& other) {
-    const btScalar total = mass + other.mass;
-    const btVector3 com_total = (mass * com + other.mass * other.com) / total;
-    inertia = inertia + other.inertia + shifted(mass, com - com_total) + shifted(other.mass, other.com - com_total);
-    mass = total;
-    com = com_total;
-  }
-
- private:
-  // The parallel-axis term of a mass m at offset d.
-  static btMatrix3x3 shifted(btScalar m, const btVector3& d) {
-    const btScalar dd = d.dot(d);
-    return btMatrix3x3(m * (dd - d.x() * d.x()), -m * d.x() * d.y(), -m * d.x() * d.z(),
-                       -m * d.y() * d.x(), m * (dd - d.y() * d.y()), -m * d.y() * d.z(),
-                       -m * d.z() * d.x(), -m * d.z() * d.y(), m * (dd - d.z() * d.z()));
-  }
-};
-
-}  // namespace
+// The parallel-axis term of a mass m at offset d.
+btMatrix3x3 TreeInertia::Composite::shifted(btScalar m, const btVector3& d) {
+  const btScalar dd = d.dot(d);
+  return btMatrix3x3(m * (dd - d.x() * d.x()), -m * d.x() * d.y(), -m * d.x() * d.z(),
+                     -m * d.y() * d.x(), m * (dd - d.y() * d.y()), -m * d.y() * d.z(),
+                     -m * d.z() * d.x(), -m * d.z() * d.y(), m * (dd - d.z() * d.z()));
+}
 
 bool TreeInertia::applies(const btMultiBody& body) {
   if (!body.hasFixedBase()) return false;
@@ -52,36 +40,40 @@ void TreeInertia::factorise(const btMultiBody& body) {
   parent_.resize(n_);
   offset_.resize(n_);
   l_.assign(static_cast<std::size_t>(n_) * n_, 0);
+  inverse_diagonal_.resize(n_);
   scratch_.resize(n_);
-  // Each joint's motion as a velocity field v(x) = b + a x (x - c) about its link's centre of mass c.
-  std::vector<btVector3> a(n_), b(n_), c(n_);
-  std::vector<Composite> subtree(n_);
+  a_.resize(n_);
+  b_.resize(n_);
+  c_.resize(n_);
+  subtree_.resize(n_);
   for (int i = 0; i < n_; ++i) {
     const btMultibodyLink& link = body.getLink(i);
     parent_[i] = link.m_parent;
     offset_[i] = link.m_dofOffset;
     const btMatrix3x3& r = link.m_cachedWorldTransform.getBasis();
-    a[i] = r * link.getAxisTop(0);
-    b[i] = r * link.getAxisBottom(0);
-    c[i] = link.m_cachedWorldTransform.getOrigin();
-    subtree[i] = {link.m_mass, c[i], r.scaled(link.m_inertiaLocal) * r.transpose()};
+    a_[i] = r * link.getAxisTop(0);
+    b_[i] = r * link.getAxisBottom(0);
+    c_[i] = link.m_cachedWorldTransform.getOrigin();
+    subtree_[i] = {link.m_mass, c_[i], r.scaled(link.m_inertiaLocal) * r.transpose()};
   }
   // Bullet numbers a parent before its children, so one backward sweep gathers the subtrees.
   for (int i = n_ - 1; i >= 0; --i)
-    if (parent_[i] >= 0) subtree[parent_[i]].add(subtree[i]);
+    if (parent_[i] >= 0) subtree_[parent_[i]].add(subtree_[i]);
   auto l = [&](int row, int col) -> btScalar& { return l_[static_cast<std::size_t>(row) * n_ + col]; };
   // M(i, j) for j an ancestor of i (or i): the momentum of i's subtree moving with joint i, as
   // the generalised force it makes on joint j.
   for (int i = 0; i < n_; ++i) {
-    const Composite& s = subtree[i];
-    const btVector3 linear = s.mass * (b[i] + a[i].cross(s.com - c[i]));
-    const btVector3 angular = s.inertia * a[i];  // about the subtree's centre of mass
-    for (int j = i; j >= 0; j = parent_[j]) l(i, j) = a[j].dot(angular + (s.com - c[j]).cross(linear)) + b[j].dot(linear);
+    const Composite& s = subtree_[i];
+    const btVector3 linear = s.mass * (b_[i] + a_[i].cross(s.com - c_[i]));
+    const btVector3 angular = s.inertia * a_[i];  // about the subtree's centre of mass
+    for (int j = i; j >= 0; j = parent_[j])
+      l(i, j) = a_[j].dot(angular + (s.com - c_[j]).cross(linear)) + b_[j].dot(linear);
   }
   // M = L^T L, L lower triangular with M's sparsity: a row's entries are its joint's ancestors.
   for (int k = n_ - 1; k >= 0; --k) {
     l(k, k) = std::sqrt(l(k, k));
-    for (int i = parent_[k]; i >= 0; i = parent_[i]) l(k, i) /= l(k, k);
+    inverse_diagonal_[k] = 1 / l(k, k);
+    for (int i = parent_[k]; i >= 0; i = parent_[i]) l(k, i) *= inverse_diagonal_[k];
     for (int i = parent_[k]; i >= 0; i = parent_[i])
       for (int j = i; j >= 0; j = parent_[j]) l(i, j) -= l(k, i) * l(k, j);
   }
@@ -91,17 +83,26 @@ void TreeInertia::solve(const btScalar* force, btScalar* out) const {
   auto l = [&](int row, int col) { return l_[static_cast<std::size_t>(row) * n_ + col]; };
   btScalar* y = scratch_.data();
   for (int k = 0; k < n_; ++k) y[k] = force[6 + offset_[k]];
-  // L^T y = f, from the leaves up; then L x = y, from the root down.
+  // L^T y = f, from the leaves up (a row's force is zero off its link's ancestors); then L x = y,
+  // from the root down.
   for (int k = n_ - 1; k >= 0; --k) {
-    y[k] /= l(k, k);
+    if (y[k] == 0) continue;
+    y[k] *= inverse_diagonal_[k];
     for (int i = parent_[k]; i >= 0; i = parent_[i]) y[i] -= l(k, i) * y[k];
   }
   std::fill(out, out + 6, btScalar(0));
   for (int k = 0; k < n_; ++k) {
     btScalar s = y[k];
     for (int i = parent_[k]; i >= 0; i = parent_[i]) s -= l(k, i) * out[6 + offset_[i]];
-    out[6 + offset_[k]] = s / l(k, k);
+    out[6 + offset_[k]] = s * inverse_diagonal_[k];
   }
+}
+
+void TreeInertia::jacobian(int link, const btVector3& point, const btVector3& angular, const btVector3& linear,
+                           btScalar* out) const {
+  std::fill(out, out + 6 + n_, btScalar(0));  // the fixed base's columns move nothing
+  for (int j = link; j >= 0; j = parent_[j])
+    out[6 + offset_[j]] = angular.dot(a_[j]) + linear.dot(b_[j] + a_[j].cross(point - c_[j]));
 }
 
 const TreeInertia* ContactSolver::inertia_of(btMultiBody* body) {
@@ -289,13 +290,11 @@ btScalar ContactSolver::setup_side(btMultiBodySolverConstraint& row, RowKind kin
     m_data.m_jacobians.resize(jacobian_index + ndof);
     m_data.m_deltaVelocitiesUnitImpulse.resize(jacobian_index + ndof);
     btScalar* jacobian = &m_data.m_jacobians[jacobian_index];
-    if (linear)
-      body->fillContactJacobianMultiDof(link, point, n, jacobian, m_data.scratch_r, m_data.scratch_v, m_data.scratch_m);
-    else
-      body->fillConstraintJacobianMultiDof(link, point, n, btVector3(0, 0, 0), jacobian, m_data.scratch_r,
-                                           m_data.scratch_v, m_data.scratch_m);
+    const TreeInertia& tree = *inertia_of(body);
+    const btVector3 zero(0, 0, 0);
+    tree.jacobian(link, point, linear ? zero : n, linear ? n : zero, jacobian);
     btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
-    inertia_of(body)->solve(jacobian, delta);
+    tree.solve(jacobian, delta);
     btScalar denom = 0;
     const btScalar* qdot = body->getVelocityVector();
     for (int i = 0; i < ndof; ++i) {

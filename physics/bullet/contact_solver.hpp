@@ -18,7 +18,8 @@
 
 namespace goalbench::physics::bullet {
 
-// The joint-space inertia of a fixed-base tree of one-dof joints at its links' current frames.
+// The joint axes and joint-space inertia of a fixed-base tree of one-dof joints at its links'
+// current frames.
 class TreeInertia {
  public:
   // Whether the factorisation covers `body` (else its rows take Bullet's own path).
@@ -27,12 +28,31 @@ class TreeInertia {
   void factorise(const btMultiBody& body);
   // out = M^-1 force, in Bullet's layout: 6 base entries (0 for the fixed base), then the joints'.
   void solve(const btScalar* force, btScalar* out) const;
+  // The Jacobian of the row angular . omega + linear . v(point) of `link`, in the same layout (as
+  // btMultiBody::fillConstraintJacobianMultiDof, in a walk over the link's ancestors only).
+  void jacobian(int link, const btVector3& point, const btVector3& angular, const btVector3& linear,
+                btScalar* out) const;
 
  private:
+  // A subtree's mass, centre of mass and rotational inertia about it, in world axes.
+  struct Composite {
+    btScalar mass;
+    btVector3 com;
+    btMatrix3x3 inertia;
+    void add(const Composite& other);
+
+   private:
+    static btMatrix3x3 shifted(btScalar m, const btVector3& d);
+  };
+
   int n_ = 0;
   std::vector<int> parent_;    // each joint's parent joint, -1 at the base
   std::vector<int> offset_;    // each joint's place in the velocity vector, after the 6 base entries
   std::vector<btScalar> l_;    // L, n x n, only each row's ancestors and diagonal used
+  std::vector<btScalar> inverse_diagonal_;
+  // Each joint's motion as a velocity field v(x) = b + a x (x - c) about its link's centre of mass c.
+  std::vector<btVector3> a_, b_, c_;
+  std::vector<Composite> subtree_;
   mutable std::vector<btScalar> scratch_;
 };
 

@@ -57,6 +57,29 @@ TEST(ContactSolver, TreeInertiaSolvesAsBulletsArticulatedBodyPass) {
   }
 }
 
+TEST(ContactSolver, TreeJacobianMatchesBulletsOnTheJoints) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  auto body = random_tree(rng);
+  btAlignedObjectArray<btQuaternion> rotations;
+  btAlignedObjectArray<btVector3> origins;
+  body->forwardKinematics(rotations, origins);
+  TreeInertia tree;
+  tree.factorise(*body);
+  btAlignedObjectArray<btScalar> scratch_r;
+  btAlignedObjectArray<btVector3> scratch_v;
+  btAlignedObjectArray<btMatrix3x3> scratch_m;
+  const int size = 6 + body->getNumDofs();
+  for (int link = 0; link < body->getNumLinks(); ++link) {
+    const btVector3 point(u(rng), u(rng), u(rng)), angular(u(rng), u(rng), u(rng)), linear(u(rng), u(rng), u(rng));
+    std::vector<btScalar> ours(size), bullets(size);
+    tree.jacobian(link, point, angular, linear, ours.data());
+    body->fillConstraintJacobianMultiDof(link, point, angular, linear, bullets.data(), scratch_r, scratch_v, scratch_m);
+    for (int i = 0; i < 6; ++i) EXPECT_EQ(ours[i], 0) << "the fixed base's column " << i;
+    for (int i = 6; i < size; ++i) EXPECT_NEAR(ours[i], bullets[i], 1e-12) << "link " << link << ", entry " << i;
+  }
+}
+
 TEST(ContactSolver, FloatingBasesAndMultiDofJointsKeepBulletsPath) {
   btMultiBody floating(1, 1.0, btVector3(1, 1, 1), false, false);
   floating.setupRevolute(0, 1.0, btVector3(1, 1, 1), -1, btQuaternion::getIdentity(), btVector3(0, 0, 1),
