@@ -323,25 +323,25 @@ btScalar ContactSolver::setup_side(btMultiBodySolverConstraint& row, RowKind kin
   return (linear ? rb->getInvMass() : 0) + angular.dot(torque_axis);
 }
 
+void ContactSolver::apply_to_tree(const btMultiBodySolverConstraint& row, bool side_a, btScalar impulse) {
+  btMultiBody* body = side_a ? row.m_multiBodyA : row.m_multiBodyB;
+  btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[side_a ? row.m_jacAindex : row.m_jacBindex];
+  body->applyDeltaVeeMultiDof2(delta, impulse);
+  applyDeltaVee(delta, impulse, side_a ? row.m_deltaVelAindex : row.m_deltaVelBindex, body->getNumDofs() + 6);
+}
+
 void ContactSolver::warm_start(btMultiBodySolverConstraint& row, btScalar impulse) {
   row.m_appliedImpulse = impulse;
-  if (btMultiBody* body = row.m_multiBodyA) {
-    btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
-    body->applyDeltaVeeMultiDof2(delta, impulse);
-    applyDeltaVee(delta, impulse, row.m_deltaVelAindex, body->getNumDofs() + 6);
-  } else if (const btRigidBody* rb = m_tmpSolverBodyPool[row.m_solverBodyIdA].m_originalBody) {
-    btSolverBody& solver_body = m_tmpSolverBodyPool[row.m_solverBodyIdA];
-    solver_body.internalApplyImpulse(row.m_contactNormal1 * solver_body.internalGetInvMass() * rb->getLinearFactor(),
-                                     row.m_angularComponentA, impulse);
-  }
-  if (btMultiBody* body = row.m_multiBodyB) {
-    btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[row.m_jacBindex];
-    body->applyDeltaVeeMultiDof2(delta, impulse);
-    applyDeltaVee(delta, impulse, row.m_deltaVelBindex, body->getNumDofs() + 6);
-  } else if (const btRigidBody* rb = m_tmpSolverBodyPool[row.m_solverBodyIdB].m_originalBody) {
-    btSolverBody& solver_body = m_tmpSolverBodyPool[row.m_solverBodyIdB];
-    solver_body.internalApplyImpulse(-row.m_contactNormal2 * solver_body.internalGetInvMass() * rb->getLinearFactor(),
-                                     -row.m_angularComponentB, -impulse);
+  for (const bool side_a : {true, false}) {
+    if (side_a ? row.m_multiBodyA : row.m_multiBodyB) {
+      apply_to_tree(row, side_a, impulse);
+      continue;
+    }
+    btSolverBody& solver_body = m_tmpSolverBodyPool[side_a ? row.m_solverBodyIdA : row.m_solverBodyIdB];
+    if (const btRigidBody* rb = solver_body.m_originalBody)
+      solver_body.internalApplyImpulse(
+          (side_a ? row.m_contactNormal1 : row.m_contactNormal2) * solver_body.internalGetInvMass() * rb->getLinearFactor(),
+          side_a ? row.m_angularComponentA : row.m_angularComponentB, impulse);
   }
 }
 
@@ -360,14 +360,8 @@ void ContactSolver::convert_constraint_rows(const btContactSolverInfo& info) {
     row.m_appliedImpulse =
         warm ? row.m_orgConstraint->getAppliedImpulse(row.m_orgDofIndex) * info.m_articulatedWarmstartingFactor : 0;
     if (row.m_appliedImpulse == 0) continue;
-    for (const bool side_a : {true, false}) {
-      btMultiBody* body = side_a ? row.m_multiBodyA : row.m_multiBodyB;
-      if (body == nullptr) continue;
-      btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[side_a ? row.m_jacAindex : row.m_jacBindex];
-      body->applyDeltaVeeMultiDof2(delta, row.m_appliedImpulse);
-      applyDeltaVee(delta, row.m_appliedImpulse, side_a ? row.m_deltaVelAindex : row.m_deltaVelBindex,
-                    body->getNumDofs() + 6);
-    }
+    for (const bool side_a : {true, false})
+      if (side_a ? row.m_multiBodyA : row.m_multiBodyB) apply_to_tree(row, side_a, row.m_appliedImpulse);
   }
 }
 

@@ -72,6 +72,8 @@ class ContactSolver final : public btMultiBodyConstraintSolver {
   // Jacobian, M^-1 J^T and the row's velocity on one side; returns J M^-1 J^T of that side.
   btScalar setup_side(btMultiBodySolverConstraint& row, RowKind kind, bool side_a, const btVector3& direction,
                       const btManifoldPoint& point, const btContactSolverInfo& info, btScalar& velocity);
+  // Applies `impulse` along the row: to one side's tree, or to both sides.
+  void apply_to_tree(const btMultiBodySolverConstraint& row, bool side_a, btScalar impulse);
   void warm_start(btMultiBodySolverConstraint& row, btScalar impulse);
   void convert_constraint_rows(const btContactSolverInfo& info);
 
