@@ -6,6 +6,7 @@ add_library(goalbench_physics
   bullet/bullet_world.cpp
   bullet/drive_constraints.cpp
   bullet/contact_solver.cpp
+  bullet/tree_dynamics.cpp
   bullet/bullet_collision.cpp
   mujoco/mjcf.cpp
   mujoco/mujoco_world.cpp)
@@ -18,7 +19,7 @@ target_link_libraries(goalbench_physics PUBLIC Eigen3::Eigen PRIVATE PkgConfig::
 pkg_check_modules(BULLET_F32 IMPORTED_TARGET bullet)
 if(BULLET_F32_FOUND)
   add_library(goalbench_bullet_f32 MODULE src/scene.cpp bullet/bullet_world.cpp bullet/drive_constraints.cpp
-    bullet/contact_solver.cpp)
+    bullet/contact_solver.cpp bullet/tree_dynamics.cpp)
   target_include_directories(goalbench_bullet_f32 PRIVATE include bullet)
   target_compile_definitions(goalbench_bullet_f32 PRIVATE GOALBENCH_BULLET_F32)
   target_link_libraries(goalbench_bullet_f32 PRIVATE Eigen3::Eigen PkgConfig::BULLET_F32)

@@ -240,15 +240,6 @@ struct BodyData {
 class PairFilter;
 class PairDispatcher;
 
-// Bullet's multibody world without its prediction of every link's pose at the step's end, which
-// only continuous collision detection reads (the dispatcher here is discrete).
-class MultiBodyWorld final : public btMultiBodyDynamicsWorld {
- public:
-  using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
-
- protected:
-  void predictUnconstraintMotion(btScalar dt) override { btDiscreteDynamicsWorld::predictUnconstraintMotion(dt); }
-};
 
 class BulletWorld final : public World {
  public:
@@ -292,8 +283,9 @@ class BulletWorld final : public World {
   std::unique_ptr<btDefaultCollisionConfiguration> configuration_;
   std::unique_ptr<PairDispatcher> dispatcher_;
   std::unique_ptr<btSimpleBroadphase> broadphase_;
+  bullet::StepTrees trees_;  // this step's factorised trees, for the world and the solver
   std::unique_ptr<bullet::ContactSolver> solver_;
-  std::unique_ptr<MultiBodyWorld> world_;
+  std::unique_ptr<bullet::MultiBodyWorld> world_;
   std::unique_ptr<PairFilter> filter_;
   std::unordered_map<const btCollisionObject*, ContactSoftness> collider_softness_;  // until filter_ holds it
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
@@ -428,9 +420,9 @@ BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
   configuration_ = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher_ = std::make_unique<PairDispatcher>(configuration_.get());
   broadphase_ = std::make_unique<btSimpleBroadphase>();
-  solver_ = std::make_unique<bullet::ContactSolver>();
-  world_ = std::make_unique<MultiBodyWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
-                                             configuration_.get());
+  solver_ = std::make_unique<bullet::ContactSolver>(trees_);
+  world_ = std::make_unique<bullet::MultiBodyWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
+                                                     configuration_.get(), trees_);
   world_->setGravity(bt(scene_.gravity));
   world_->setForceUpdateAllAabbs(false);  // static bodies never move: no box updates for them
   btContactSolverInfo& info = world_->getSolverInfo();

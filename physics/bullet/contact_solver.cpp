@@ -10,124 +10,15 @@
 
 namespace goalbench::physics::bullet {
 
-void TreeInertia::Composite::add(const Composite& other) {
-  const btScalar total = mass + other.mass;
-  const btVector3 com_total = (mass * com + other.mass * other.com) / total;
-  inertia = inertia + other.inertia + shifted(mass, com - com_total) + shifted(other.mass, other.com - com_total);
-  mass = total;
-  com = com_total;
-}
-
-// The parallel-axis term of a mass m at offset d.
-btMatrix3x3 TreeInertia::Composite::shifted(btScalar m, const btVector3& d) {
-  const btScalar dd = d.dot(d);
-  return btMatrix3x3(m * (dd - d.x() * d.x()), -m * d.x() * d.y(), -m * d.x() * d.z(),
-                     -m * d.y() * d.x(), m * (dd - d.y() * d.y()), -m * d.y() * d.z(),
-                     -m * d.z() * d.x(), -m * d.z() * d.y(), m * (dd - d.z() * d.z()));
-}
-
-bool TreeInertia::applies(const btMultiBody& body) {
-  if (!body.hasFixedBase()) return false;
-  for (int i = 0; i < body.getNumLinks(); ++i) {
-    const btMultibodyLink& link = body.getLink(i);
-    if (link.m_dofCount != 1 || (link.m_collider != nullptr && link.m_collider->isKinematicObject())) return false;
-  }
-  return true;
-}
-
-void TreeInertia::factorise(const btMultiBody& body) {
-  n_ = body.getNumLinks();
-  parent_.resize(n_);
-  offset_.resize(n_);
-  l_.assign(static_cast<std::size_t>(n_) * n_, 0);
-  inverse_diagonal_.resize(n_);
-  scratch_.resize(n_);
-  a_.resize(n_);
-  b_.resize(n_);
-  c_.resize(n_);
-  subtree_.resize(n_);
-  for (int i = 0; i < n_; ++i) {
-    const btMultibodyLink& link = body.getLink(i);
-    parent_[i] = link.m_parent;
-    offset_[i] = link.m_dofOffset;
-    const btMatrix3x3& r = link.m_cachedWorldTransform.getBasis();
-    a_[i] = r * link.getAxisTop(0);
-    b_[i] = r * link.getAxisBottom(0);
-    c_[i] = link.m_cachedWorldTransform.getOrigin();
-    subtree_[i] = {link.m_mass, c_[i], r.scaled(link.m_inertiaLocal) * r.transpose()};
-  }
-  // Bullet numbers a parent before its children, so one backward sweep gathers the subtrees.
-  for (int i = n_ - 1; i >= 0; --i)
-    if (parent_[i] >= 0) subtree_[parent_[i]].add(subtree_[i]);
-  auto l = [&](int row, int col) -> btScalar& { return l_[static_cast<std::size_t>(row) * n_ + col]; };
-  // M(i, j) for j an ancestor of i (or i): the momentum of i's subtree moving with joint i, as
-  // the generalised force it makes on joint j.
-  for (int i = 0; i < n_; ++i) {
-    const Composite& s = subtree_[i];
-    const btVector3 linear = s.mass * (b_[i] + a_[i].cross(s.com - c_[i]));
-    const btVector3 angular = s.inertia * a_[i];  // about the subtree's centre of mass
-    for (int j = i; j >= 0; j = parent_[j])
-      l(i, j) = a_[j].dot(angular + (s.com - c_[j]).cross(linear)) + b_[j].dot(linear);
-  }
-  // M = L^T L, L lower triangular with M's sparsity: a row's entries are its joint's ancestors.
-  for (int k = n_ - 1; k >= 0; --k) {
-    l(k, k) = std::sqrt(l(k, k));
-    inverse_diagonal_[k] = 1 / l(k, k);
-    for (int i = parent_[k]; i >= 0; i = parent_[i]) l(k, i) *= inverse_diagonal_[k];
-    for (int i = parent_[k]; i >= 0; i = parent_[i])
-      for (int j = i; j >= 0; j = parent_[j]) l(i, j) -= l(k, i) * l(k, j);
-  }
-}
-
-void TreeInertia::solve(const btScalar* force, btScalar* out) const {
-  auto l = [&](int row, int col) { return l_[static_cast<std::size_t>(row) * n_ + col]; };
-  btScalar* y = scratch_.data();
-  for (int k = 0; k < n_; ++k) y[k] = force[6 + offset_[k]];
-  // L^T y = f, from the leaves up (a row's force is zero off its link's ancestors); then L x = y,
-  // from the root down.
-  for (int k = n_ - 1; k >= 0; --k) {
-    if (y[k] == 0) continue;
-    y[k] *= inverse_diagonal_[k];
-    for (int i = parent_[k]; i >= 0; i = parent_[i]) y[i] -= l(k, i) * y[k];
-  }
-  std::fill(out, out + 6, btScalar(0));
-  for (int k = 0; k < n_; ++k) {
-    btScalar s = y[k];
-    for (int i = parent_[k]; i >= 0; i = parent_[i]) s -= l(k, i) * out[6 + offset_[i]];
-    out[6 + offset_[k]] = s * inverse_diagonal_[k];
-  }
-}
-
-void TreeInertia::jacobian(int link, const btVector3& point, const btVector3& angular, const btVector3& linear,
-                           btScalar* out) const {
-  std::fill(out, out + 6 + n_, btScalar(0));  // the fixed base's columns move nothing
-  for (int j = link; j >= 0; j = parent_[j])
-    out[6 + offset_[j]] = angular.dot(a_[j]) + linear.dot(b_[j] + a_[j].cross(point - c_[j]));
-}
-
-const TreeInertia* ContactSolver::inertia_of(btMultiBody* body) {
-  for (int i = 0; i < inertias_used_; ++i)
-    if (inertias_[i].first == body) return &inertias_[i].second;
-  if (!TreeInertia::applies(*body)) return nullptr;
-  if (inertias_used_ == static_cast<int>(inertias_.size())) inertias_.emplace_back();
-  auto& [owner, inertia] = inertias_[inertias_used_++];
-  owner = body;
-  inertia.factorise(*body);
-  return &inertia;
-}
-
-bool ContactSolver::takes_fast_path(const btPersistentManifold& manifold) {
+// A tree in StepTrees has no articulated-body pass this step, so Bullet's rows cannot serve it.
+bool ContactSolver::takes_fast_path(const btPersistentManifold& manifold) const {
   for (const btCollisionObject* o : {manifold.getBody0(), manifold.getBody1()})
     if (const btMultiBodyLinkCollider* link = btMultiBodyLinkCollider::upcast(o))
       if (inertia_of(link->m_multiBody) == nullptr) return false;
-  // Rolling friction keeps Bullet's own rows.
-  for (int j = 0; j < manifold.getNumContacts(); ++j)
-    if (manifold.getContactPoint(j).m_combinedRollingFriction > 0) return false;
   return true;
 }
 
 void ContactSolver::convertContacts(btPersistentManifold** manifolds, int count, const btContactSolverInfo& info) {
-  inertias_used_ = 0;  // the trees moved since the last step
   for (int i = 0; i < count; ++i) {
     btPersistentManifold* manifold = manifolds[i];
     if (!btMultiBodyLinkCollider::upcast(manifold->getBody0()) && !btMultiBodyLinkCollider::upcast(manifold->getBody1()))
@@ -140,12 +31,13 @@ void ContactSolver::convertContacts(btPersistentManifold** manifolds, int count,
   convert_constraint_rows(info);
 }
 
-// As btMultiBodyConstraintSolver::convertMultiBodyContact, without rolling friction.
+// As btMultiBodyConstraintSolver::convertMultiBodyContact.
 void ContactSolver::convert_link_contact(btPersistentManifold* manifold, const btContactSolverInfo& info) {
   auto* object0 = const_cast<btCollisionObject*>(manifold->getBody0());
   auto* object1 = const_cast<btCollisionObject*>(manifold->getBody1());
   const bool two_directions = info.m_solverMode & SOLVER_USE_2_FRICTION_DIRECTIONS;
-  int spinning_rows_left = 4;  // Bullet gives a manifold's first four points spinning friction
+  int spinning_rows_left = 4;  // Bullet gives a manifold's first four points spinning and rolling friction
+  const bool cone = two_directions && !(info.m_solverMode & SOLVER_DISABLE_IMPLICIT_CONE_FRICTION);
   for (int j = 0; j < manifold->getNumContacts(); ++j) {
     btManifoldPoint& cp = manifold->getContactPoint(j);
     if (cp.getDistance() > manifold->getContactProcessingThreshold()) {
@@ -162,8 +54,17 @@ void ContactSolver::convert_link_contact(btPersistentManifold* manifold, const b
     cp.m_lateralFrictionDir2.normalize();
     if (spinning_rows_left > 0) {
       if (cp.m_combinedSpinningFriction > 0)
-        add_row(m_multiBodySpinningFrictionContactConstraints, RowKind::Spinning, cp.m_normalWorldOnB, manifold, cp,
+        add_row(m_multiBodySpinningFrictionContactConstraints, RowKind::Angular, cp.m_normalWorldOnB, manifold, cp,
                 normal_index, cp.m_combinedSpinningFriction, info);
+      if (cp.m_combinedRollingFriction > 0) {
+        for (btVector3* direction : {&cp.m_lateralFrictionDir1, &cp.m_lateralFrictionDir2}) {
+          applyAnisotropicFriction(object0, *direction, btCollisionObject::CF_ANISOTROPIC_ROLLING_FRICTION);
+          applyAnisotropicFriction(object1, *direction, btCollisionObject::CF_ANISOTROPIC_ROLLING_FRICTION);
+        }
+        for (const btVector3* direction : {&cp.m_lateralFrictionDir1, &cp.m_lateralFrictionDir2})
+          add_row(cone ? m_multiBodyTorsionalFrictionContactConstraints : m_multiBodyFrictionContactConstraints,
+                  RowKind::Angular, *direction, manifold, cp, normal_index, cp.m_combinedRollingFriction, info);
+      }
       --spinning_rows_left;
     }
     const bool cached = (info.m_solverMode & SOLVER_ENABLE_FRICTION_DIRECTION_CACHING) &&
@@ -224,7 +125,7 @@ btMultiBodySolverConstraint& ContactSolver::add_row(btMultiBodyConstraintArray& 
       erp = dt * cp.m_combinedContactStiffness1 / denom;
     }
   }
-  if (kind != RowKind::Spinning) cfm /= dt;
+  if (kind != RowKind::Angular) cfm /= dt;
 
   btScalar velocity = 0;
   const btScalar denom = setup_side(row, kind, true, direction, cp, info, velocity) +
@@ -266,7 +167,7 @@ btMultiBodySolverConstraint& ContactSolver::add_row(btMultiBodyConstraintArray& 
 btScalar ContactSolver::setup_side(btMultiBodySolverConstraint& row, RowKind kind, bool side_a,
                                    const btVector3& direction, const btManifoldPoint& cp,
                                    const btContactSolverInfo& info, btScalar& velocity) {
-  const bool linear = kind != RowKind::Spinning;
+  const bool linear = kind != RowKind::Angular;
   const btVector3 n = side_a ? direction : -direction;
   const btVector3& point = side_a ? cp.getPositionWorldOnA() : cp.getPositionWorldOnB();
   btVector3& torque_axis = side_a ? row.m_relpos1CrossNormal : row.m_relpos2CrossNormal;

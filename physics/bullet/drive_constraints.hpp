@@ -8,7 +8,7 @@
 // d the impedance. So a stiff force the row opposes (gravity, a servo) leaks in only by (1 - d).
 #pragma once
 
-#include "contact_solver.hpp"
+#include "tree_dynamics.hpp"
 #include "goalbench/physics/scene.hpp"
 
 #include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>

@@ -1,5 +1,6 @@
-// The contact solver's M^-1 J^T against Bullet's own articulated-body pass, on a branching tree.
-#include "contact_solver.hpp"
+// The Bullet backend's tree dynamics (M^-1 J^T, Jacobians, forward dynamics) against Bullet's own
+// articulated-body pass, on branching trees.
+#include "tree_dynamics.hpp"
 
 #include <gtest/gtest.h>
 
@@ -26,11 +27,13 @@ std::unique_ptr<btMultiBody> random_tree(std::mt19937& rng) {
       body->setupRevolute(i, positive(rng), inertia, parents[i], rotation, vec().normalized(), 0.1 * vec(), 0.1 * vec(), true);
   }
   body->finalizeMultiDof();
+  body->setLinearDamping(0);  // as the backend sets them (Bullet's default is 0.04)
+  body->setAngularDamping(0);
   for (int i = 0; i < n; ++i) body->setJointPos(i, u(rng));
   return body;
 }
 
-TEST(ContactSolver, TreeInertiaSolvesAsBulletsArticulatedBodyPass) {
+TEST(TreeDynamics, TreeInertiaSolvesAsBulletsArticulatedBodyPass) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1, 1);
   for (int trial = 0; trial < 5; ++trial) {
@@ -57,7 +60,7 @@ TEST(ContactSolver, TreeInertiaSolvesAsBulletsArticulatedBodyPass) {
   }
 }
 
-TEST(ContactSolver, TreeJacobianMatchesBulletsOnTheJoints) {
+TEST(TreeDynamics, TreeJacobianMatchesBulletsOnTheJoints) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1, 1);
   auto body = random_tree(rng);
@@ -80,7 +83,43 @@ TEST(ContactSolver, TreeJacobianMatchesBulletsOnTheJoints) {
   }
 }
 
-TEST(ContactSolver, FloatingBasesAndMultiDofJointsKeepBulletsPath) {
+TEST(TreeDynamics, TreeAccelerationsMatchBulletsArticulatedBodyPass) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const btVector3 gravity(0, 0, -9.81);
+  for (int trial = 0; trial < 5; ++trial) {
+    auto body = random_tree(rng);
+    body->setMaxCoordinateVelocity(1e9);  // no clamp on the one-second step below
+    body->setUseGyroTerm(true);
+    const int n = body->getNumLinks();
+    for (int i = 0; i < n; ++i) {
+      body->setJointVel(i, 3 * u(rng));
+      body->addJointTorque(i, u(rng));
+      body->addLinkForce(i, btVector3(u(rng), u(rng), u(rng)) + gravity * body->getLinkMass(i));  // as the world adds it
+      body->addLinkTorque(i, 0.1 * btVector3(u(rng), u(rng), u(rng)));
+    }
+    btAlignedObjectArray<btQuaternion> rotations;
+    btAlignedObjectArray<btVector3> origins;
+    body->forwardKinematics(rotations, origins);
+    TreeInertia tree;
+    tree.factorise(*body);
+    std::vector<btScalar> ours(6 + n);
+    tree.accelerations(*body, ours.data());
+
+    // Bullet's pass over a one-second step: v1 = v0 + q''.
+    std::vector<btScalar> v0(body->getVelocityVector(), body->getVelocityVector() + 6 + n);
+    btAlignedObjectArray<btScalar> scratch_r;
+    btAlignedObjectArray<btVector3> scratch_v;
+    btAlignedObjectArray<btMatrix3x3> scratch_m;
+    body->computeAccelerationsArticulatedBodyAlgorithmMultiDof(1.0, scratch_r, scratch_v, scratch_m, false, false, false);
+    for (int i = 6; i < 6 + n; ++i) {
+      const double bullets = body->getVelocityVector()[i] - v0[i];
+      EXPECT_NEAR(ours[i], bullets, 1e-9 * (1 + std::abs(bullets))) << "trial " << trial << ", joint " << i - 6;
+    }
+  }
+}
+
+TEST(TreeDynamics, FloatingBasesAndMultiDofJointsKeepBulletsPath) {
   btMultiBody floating(1, 1.0, btVector3(1, 1, 1), false, false);
   floating.setupRevolute(0, 1.0, btVector3(1, 1, 1), -1, btQuaternion::getIdentity(), btVector3(0, 0, 1),
                          btVector3(0, 0, 0), btVector3(0, 0, 0), true);
