@@ -14,7 +14,7 @@ namespace goalbench::physics::bullet {
 bool ContactSolver::takes_fast_path(const btPersistentManifold& manifold) const {
   for (const btCollisionObject* o : {manifold.getBody0(), manifold.getBody1()})
     if (const btMultiBodyLinkCollider* link = btMultiBodyLinkCollider::upcast(o))
-      if (inertia_of(link->m_multiBody) == nullptr) return false;
+      if (tree_of(link->m_multiBody) == nullptr) return false;
   return true;
 }
 
@@ -191,7 +191,7 @@ btScalar ContactSolver::setup_side(btMultiBodySolverConstraint& row, RowKind kin
     m_data.m_jacobians.resize(jacobian_index + ndof);
     m_data.m_deltaVelocitiesUnitImpulse.resize(jacobian_index + ndof);
     btScalar* jacobian = &m_data.m_jacobians[jacobian_index];
-    const TreeInertia& tree = *inertia_of(body);
+    const TreeDynamics& tree = *tree_of(body);
     const btVector3 zero(0, 0, 0);
     tree.jacobian(link, point, linear ? zero : n, linear ? n : zero, jacobian);
     btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
@@ -252,7 +252,7 @@ void ContactSolver::convert_constraint_rows(const btContactSolverInfo& info) {
     m_data.m_solverBodyPool = &m_tmpSolverBodyPool;
     m_data.m_fixedBodyId = m_fixedBodyId;
     btMultiBodyConstraint* constraint = m_tmpMultiBodyConstraints[i];
-    if (auto* ours = dynamic_cast<StepStartRows*>(constraint)) ours->use_inertia(inertia_of(constraint->getMultiBodyA()));
+    if (auto* ours = dynamic_cast<StepStartRows*>(constraint)) ours->use_tree(tree_of(constraint->getMultiBodyA()));
     constraint->createConstraintRows(m_multiBodyNonContactConstraints, m_data, info);
   }
   const bool warm = info.m_solverMode & SOLVER_USE_ARTICULATED_WARMSTARTING;

@@ -20,8 +20,8 @@ class ContactSolver final : public btMultiBodyConstraintSolver {
  private:
   // Angular: spinning and rolling friction, a row on the relative angular velocity.
   enum class RowKind { Normal, Friction, Angular };
-  // The factorised inertia of `body` for this step, or nullptr where Bullet's path applies.
-  const TreeInertia* inertia_of(const btMultiBody* body) const { return trees_.find(body); }
+  // This step's factorised tree of `body`, or nullptr where Bullet's path applies.
+  const TreeDynamics* tree_of(const btMultiBody* body) const { return trees_.find(body); }
   bool takes_fast_path(const btPersistentManifold& manifold) const;
   void convert_link_contact(btPersistentManifold* manifold, const btContactSolverInfo& info);
   btMultiBodySolverConstraint& add_row(btMultiBodyConstraintArray& rows, RowKind kind, const btVector3& direction,

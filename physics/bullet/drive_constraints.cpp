@@ -87,8 +87,8 @@ btScalar StepStartRows::fill_row(btMultiBodySolverConstraint& row, btMultiBodyJa
   btScalar* jac = &data.m_jacobians[row.m_jacAindex];
   std::copy(jacobian, jacobian + ndof, jac);
   btScalar* delta = &data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
-  if (inertia_ != nullptr)
-    inertia_->solve(jac, delta);
+  if (tree_ != nullptr)
+    tree_->solve(jac, delta);
   else
     m_bodyA->calcAccelerationDeltasMultiDof(jac, delta, data.scratch_r, data.scratch_v);
   btScalar inverse_inertia = 0, velocity = 0;

@@ -32,9 +32,9 @@ class StepStartRows : public btMultiBodyConstraint {
   int getIslandIdA() const override { return island_of(m_bodyA); }
   int getIslandIdB() const override { return island_of(m_bodyA); }
   void debugDraw(btIDebugDraw*) override {}
-  // This step's factorised inertia of the tree, from the solver before it asks for the rows;
+  // This step's factorised tree, from the solver before it asks for the rows;
   // nullptr leaves M^-1 J^T to Bullet's articulated-body pass.
-  void use_inertia(const TreeInertia* inertia) { inertia_ = inertia; }
+  void use_tree(const TreeDynamics* tree) { tree_ = tree; }
 
  protected:
   // Fills a row of this tree with Jacobian `jacobian`, its M^-1 J^T and its bounds; returns the
@@ -48,7 +48,7 @@ class StepStartRows : public btMultiBodyConstraint {
   void add_limit_rows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data, const btContactSolverInfo& info,
                       int first, double x, double x_dot0, const std::array<double, 2>& range, const Softness& softness);
   std::vector<btScalar> start_qdot_;
-  const TreeInertia* inertia_ = nullptr;
+  const TreeDynamics* tree_ = nullptr;
 };
 
 // Six rows (3 linear, 3 angular, world axes) pulling a point and frame of a link to a target.

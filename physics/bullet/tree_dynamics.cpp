@@ -9,7 +9,7 @@
 
 namespace goalbench::physics::bullet {
 
-void TreeInertia::Composite::add(const Composite& other) {
+void TreeDynamics::Composite::add(const Composite& other) {
   const btScalar total = mass + other.mass;
   const btVector3 com_total = (mass * com + other.mass * other.com) / total;
   inertia = inertia + other.inertia + shifted(mass, com - com_total) + shifted(other.mass, other.com - com_total);
@@ -18,14 +18,14 @@ void TreeInertia::Composite::add(const Composite& other) {
 }
 
 // The parallel-axis term of a mass m at offset d.
-btMatrix3x3 TreeInertia::Composite::shifted(btScalar m, const btVector3& d) {
+btMatrix3x3 TreeDynamics::Composite::shifted(btScalar m, const btVector3& d) {
   const btScalar dd = d.dot(d);
   return btMatrix3x3(m * (dd - d.x() * d.x()), -m * d.x() * d.y(), -m * d.x() * d.z(),
                      -m * d.y() * d.x(), m * (dd - d.y() * d.y()), -m * d.y() * d.z(),
                      -m * d.z() * d.x(), -m * d.z() * d.y(), m * (dd - d.z() * d.z()));
 }
 
-bool TreeInertia::applies(const btMultiBody& body) {
+bool TreeDynamics::applies(const btMultiBody& body) {
   // The articulated-body pass's other terms (body damping, RK4, joint feedback) are not modelled.
   if (!body.hasFixedBase() || body.isUsingRK4Integration() || body.internalNeedsJointFeedback() ||
       !body.getUseGyroTerm() || body.getLinearDamping() != 0 || body.getAngularDamping() != 0)
@@ -37,7 +37,7 @@ bool TreeInertia::applies(const btMultiBody& body) {
   return true;
 }
 
-void TreeInertia::factorise(const btMultiBody& body) {
+void TreeDynamics::factorise(const btMultiBody& body) {
   n_ = body.getNumLinks();
   parent_.resize(n_);
   offset_.resize(n_);
@@ -85,7 +85,7 @@ void TreeInertia::factorise(const btMultiBody& body) {
   }
 }
 
-void TreeInertia::solve(const btScalar* force, btScalar* out) const {
+void TreeDynamics::solve(const btScalar* force, btScalar* out) const {
   auto l = [&](int row, int col) { return l_[static_cast<std::size_t>(row) * n_ + col]; };
   btScalar* y = scratch_.data();
   for (int k = 0; k < n_; ++k) y[k] = force[6 + offset_[k]];
@@ -104,14 +104,14 @@ void TreeInertia::solve(const btScalar* force, btScalar* out) const {
   }
 }
 
-void TreeInertia::jacobian(int link, const btVector3& point, const btVector3& angular, const btVector3& linear,
+void TreeDynamics::jacobian(int link, const btVector3& point, const btVector3& angular, const btVector3& linear,
                            btScalar* out) const {
   std::fill(out, out + 6 + n_, btScalar(0));  // the fixed base's columns move nothing
   for (int j = link; j >= 0; j = parent_[j])
     out[6 + offset_[j]] = angular.dot(a_[j]) + linear.dot(b_[j] + a_[j].cross(point - c_[j]));
 }
 
-void TreeInertia::accelerations(const btMultiBody& body, btScalar* out) const {
+void TreeDynamics::accelerations(const btMultiBody& body, btScalar* out) const {
   // Spatial vectors at the fixed base's origin o, in world axes: motions (w, v), forces (n, f).
   // Joint i moves its subtree with S_i = (a_i, b_i + r_i x a_i), r_i = c_i - o.
   const btVector3 o = body.getBasePos();
@@ -171,7 +171,7 @@ void MultiBodyWorld::solveExternalForces(btContactSolverInfo& info) {
   m_multiBodies.resize(0);
   for (int i = 0; i < all_.size(); ++i) {
     btMultiBody* body = all_[i];
-    bool ours = TreeInertia::applies(*body);
+    bool ours = TreeDynamics::applies(*body);
     for (int c = 0; ours && c < m_multiBodyConstraints.size(); ++c) {
       btMultiBodyConstraint* constraint = m_multiBodyConstraints[c];
       const bool touches = constraint->getMultiBodyA() == body || constraint->getMultiBodyB() == body;
@@ -186,7 +186,7 @@ void MultiBodyWorld::solveExternalForces(btContactSolverInfo& info) {
     btMultiBody* body = own_[i];
     body->forwardKinematics(m_scratch_world_to_local, m_scratch_local_origin);
     body->clearConstraintForces();
-    TreeInertia& tree = trees_.add(body);
+    TreeDynamics& tree = trees_.add(body);
     tree.factorise(*body);
     qdd_.resize(6 + body->getNumDofs());
     tree.accelerations(*body, qdd_.data());

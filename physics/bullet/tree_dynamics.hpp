@@ -18,11 +18,11 @@
 
 namespace goalbench::physics::bullet {
 
-// The joint axes and joint-space inertia of a fixed-base tree of one-dof joints at its links'
-// current frames.
-class TreeInertia {
+// A fixed-base tree of one-dof joints at its links' current frames: its joint axes and its
+// factorised joint-space inertia, and from them its forward dynamics, row Jacobians and M^-1.
+class TreeDynamics {
  public:
-  // Whether the factorisation covers `body` (else its rows take Bullet's own path).
+  // Whether this covers `body` (else Bullet's own passes serve it).
   static bool applies(const btMultiBody& body);
   // Builds and factorises M at the links' cached world transforms (current within a step).
   void factorise(const btMultiBody& body);
@@ -60,18 +60,18 @@ class TreeInertia {
   std::vector<btScalar> mass_;
   std::vector<btMatrix3x3> inertia_;  // each link's about its centre of mass, world axes
   mutable std::vector<btScalar> scratch_, force_;
-  mutable std::vector<btVector3> velocity_, acceleration_, moment_, force_spatial_;
+  mutable std::vector<btVector3> velocity_, acceleration_, force_spatial_;  // per link: (angular, linear)
 };
 
 // This step's factorised trees, by body: the world fills it, the solver and the constraints read it.
 class StepTrees {
  public:
-  const TreeInertia* find(const btMultiBody* body) const {
+  const TreeDynamics* find(const btMultiBody* body) const {
     for (int i = 0; i < used_; ++i)
       if (entries_[i].first == body) return &entries_[i].second;
     return nullptr;
   }
-  TreeInertia& add(const btMultiBody* body) {
+  TreeDynamics& add(const btMultiBody* body) {
     if (used_ == static_cast<int>(entries_.size())) entries_.emplace_back();
     entries_[used_].first = body;
     return entries_[used_++].second;
@@ -79,11 +79,11 @@ class StepTrees {
   void clear() { used_ = 0; }
 
  private:
-  std::vector<std::pair<const btMultiBody*, TreeInertia>> entries_;
+  std::vector<std::pair<const btMultiBody*, TreeDynamics>> entries_;
   int used_ = 0;
 };
 
-// Bullet's multibody world with the forward dynamics of the trees TreeInertia covers from their
+// Bullet's multibody world with the forward dynamics of the trees TreeDynamics covers from their
 // factorisation (kept in `trees` for the solver), and without its prediction of every link's pose
 // at the step's end, which only continuous collision detection reads (the dispatcher is discrete).
 class MultiBodyWorld final : public btMultiBodyDynamicsWorld {

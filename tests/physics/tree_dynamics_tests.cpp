@@ -33,12 +33,12 @@ std::unique_ptr<btMultiBody> random_tree(std::mt19937& rng) {
   return body;
 }
 
-TEST(TreeDynamics, TreeInertiaSolvesAsBulletsArticulatedBodyPass) {
+TEST(TreeDynamics, MassMatrixSolvesAsBulletsArticulatedBodyPass) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1, 1);
   for (int trial = 0; trial < 5; ++trial) {
     auto body = random_tree(rng);
-    ASSERT_TRUE(TreeInertia::applies(*body));
+    ASSERT_TRUE(TreeDynamics::applies(*body));
     btAlignedObjectArray<btQuaternion> rotations;
     btAlignedObjectArray<btVector3> origins;
     body->forwardKinematics(rotations, origins);
@@ -46,7 +46,7 @@ TEST(TreeDynamics, TreeInertiaSolvesAsBulletsArticulatedBodyPass) {
     btAlignedObjectArray<btVector3> scratch_v;
     btAlignedObjectArray<btMatrix3x3> scratch_m;
     body->computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.002, scratch_r, scratch_v, scratch_m, false, false, false);
-    TreeInertia inertia;
+    TreeDynamics inertia;
     inertia.factorise(*body);
 
     const int size = 6 + body->getNumDofs();
@@ -60,14 +60,14 @@ TEST(TreeDynamics, TreeInertiaSolvesAsBulletsArticulatedBodyPass) {
   }
 }
 
-TEST(TreeDynamics, TreeJacobianMatchesBulletsOnTheJoints) {
+TEST(TreeDynamics, JacobianMatchesBulletsOnTheJoints) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1, 1);
   auto body = random_tree(rng);
   btAlignedObjectArray<btQuaternion> rotations;
   btAlignedObjectArray<btVector3> origins;
   body->forwardKinematics(rotations, origins);
-  TreeInertia tree;
+  TreeDynamics tree;
   tree.factorise(*body);
   btAlignedObjectArray<btScalar> scratch_r;
   btAlignedObjectArray<btVector3> scratch_v;
@@ -83,7 +83,7 @@ TEST(TreeDynamics, TreeJacobianMatchesBulletsOnTheJoints) {
   }
 }
 
-TEST(TreeDynamics, TreeAccelerationsMatchBulletsArticulatedBodyPass) {
+TEST(TreeDynamics, AccelerationsMatchBulletsArticulatedBodyPass) {
   std::mt19937 rng(13);
   std::uniform_real_distribution<double> u(-1, 1);
   const btVector3 gravity(0, 0, -9.81);
@@ -101,7 +101,7 @@ TEST(TreeDynamics, TreeAccelerationsMatchBulletsArticulatedBodyPass) {
     btAlignedObjectArray<btQuaternion> rotations;
     btAlignedObjectArray<btVector3> origins;
     body->forwardKinematics(rotations, origins);
-    TreeInertia tree;
+    TreeDynamics tree;
     tree.factorise(*body);
     std::vector<btScalar> ours(6 + n);
     tree.accelerations(*body, ours.data());
@@ -124,13 +124,13 @@ TEST(TreeDynamics, FloatingBasesAndMultiDofJointsKeepBulletsPath) {
   floating.setupRevolute(0, 1.0, btVector3(1, 1, 1), -1, btQuaternion::getIdentity(), btVector3(0, 0, 1),
                          btVector3(0, 0, 0), btVector3(0, 0, 0), true);
   floating.finalizeMultiDof();
-  EXPECT_FALSE(TreeInertia::applies(floating));
+  EXPECT_FALSE(TreeDynamics::applies(floating));
 
   btMultiBody spherical(1, 0, btVector3(0, 0, 0), true, false);
   spherical.setupSpherical(0, 1.0, btVector3(1, 1, 1), -1, btQuaternion::getIdentity(), btVector3(0, 0, 0),
                            btVector3(0, 0, 0.1), true);
   spherical.finalizeMultiDof();
-  EXPECT_FALSE(TreeInertia::applies(spherical));
+  EXPECT_FALSE(TreeDynamics::applies(spherical));
 }
 
 }  // namespace
