@@ -10,23 +10,13 @@
 
 namespace goalbench::physics::bullet {
 
-// A tree in StepTrees has no articulated-body pass this step, so Bullet's rows cannot serve it.
-bool ContactSolver::takes_fast_path(const btPersistentManifold& manifold) const {
-  for (const btCollisionObject* o : {manifold.getBody0(), manifold.getBody1()})
-    if (const btMultiBodyLinkCollider* link = btMultiBodyLinkCollider::upcast(o))
-      if (tree_of(link->m_multiBody) == nullptr) return false;
-  return true;
-}
-
 void ContactSolver::convertContacts(btPersistentManifold** manifolds, int count, const btContactSolverInfo& info) {
   for (int i = 0; i < count; ++i) {
     btPersistentManifold* manifold = manifolds[i];
     if (!btMultiBodyLinkCollider::upcast(manifold->getBody0()) && !btMultiBodyLinkCollider::upcast(manifold->getBody1()))
       convertContact(manifold, info);
-    else if (takes_fast_path(*manifold))
-      convert_link_contact(manifold, info);
     else
-      convertMultiBodyContact(manifold, info);
+      convert_link_contact(manifold, info);
   }
   convert_constraint_rows(info);
 }
@@ -191,11 +181,18 @@ btScalar ContactSolver::setup_side(btMultiBodySolverConstraint& row, RowKind kin
     m_data.m_jacobians.resize(jacobian_index + ndof);
     m_data.m_deltaVelocitiesUnitImpulse.resize(jacobian_index + ndof);
     btScalar* jacobian = &m_data.m_jacobians[jacobian_index];
-    const TreeDynamics& tree = *tree_of(body);
     const btVector3 zero(0, 0, 0);
-    tree.jacobian(link, point, linear ? zero : n, linear ? n : zero, jacobian);
+    const btVector3& angular = linear ? zero : n;
+    const btVector3& linear_normal = linear ? n : zero;
     btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
-    tree.solve(jacobian, delta);
+    if (const TreeDynamics* tree = tree_of(body)) {
+      tree->jacobian(link, point, angular, linear_normal, jacobian);
+      tree->solve(jacobian, delta);
+    } else {  // a tree Bullet's own passes serve this step
+      body->fillConstraintJacobianMultiDof(link, point, angular, linear_normal, jacobian, m_data.scratch_r,
+                                           m_data.scratch_v, m_data.scratch_m);
+      body->calcAccelerationDeltasMultiDof(jacobian, delta, m_data.scratch_r, m_data.scratch_v);
+    }
     btScalar denom = 0;
     const btScalar* qdot = body->getVelocityVector();
     for (int i = 0; i < ndof; ++i) {

@@ -20,9 +20,8 @@ class ContactSolver final : public btMultiBodyConstraintSolver {
  private:
   // Angular: spinning and rolling friction, a row on the relative angular velocity.
   enum class RowKind { Normal, Friction, Angular };
-  // This step's factorised tree of `body`, or nullptr where Bullet's path applies.
+  // This step's factorised tree of `body`, or nullptr where Bullet's own passes serve it.
   const TreeDynamics* tree_of(const btMultiBody* body) const { return trees_.find(body); }
-  bool takes_fast_path(const btPersistentManifold& manifold) const;
   void convert_link_contact(btPersistentManifold* manifold, const btContactSolverInfo& info);
   btMultiBodySolverConstraint& add_row(btMultiBodyConstraintArray& rows, RowKind kind, const btVector3& direction,
                                        btPersistentManifold* manifold, btManifoldPoint& point, int friction_index,

@@ -321,6 +321,28 @@ TEST_P(Physics, WeldPullsTheOffsetFrameOntoTheTarget) {
   EXPECT_GT((link.position - target.position).norm(), 0.1);  // the link origin sits off the target
 }
 
+// A floating-base tree is outside the factorised-tree path of the Bullet backend (Bullet's own
+// passes serve it): dropped on the floor beside a fixed arm, it lands and rests there.
+TEST_P(Physics, AFloatingArticulationComesToRestOnTheFloor) {
+  Scene s = drop_scene();
+  Articulation a;
+  a.name = "free";
+  a.fixed_base = false;
+  a.base_pose.position = Vec3(-0.5, 0, 0.2);
+  Link base = root_link();
+  base.inertial = solid_box(1.0, Vec3(0.1, 0.05, 0.02));
+  base.collision.push_back(box(Vec3(0.1, 0.05, 0.02)));
+  a.links.push_back(base);
+  a.links.push_back(box_link("flap", 0, JointType::Revolute, Vec3::UnitY(), Vec3(0.15, 0, 0), 0.2, Vec3(0.05, 0.05, 0.02)));
+  s.articulations.push_back(a);
+  auto world = make_world(s, GetParam());
+  for (int i = 0; i < 20; ++i) world->step(50);  // 2 s
+  const double z = world->frame_pose(FrameRef::of_link(1, 0)).position.z();
+  EXPECT_GT(z, 0.015);  // on the floor, not through it
+  EXPECT_LT(z, 0.03);
+  EXPECT_LT(world->frame_velocity(FrameRef::of_link(1, 0)).linear.norm(), 1e-2);
+}
+
 TEST_P(Physics, JointDampingDecaysVelocityAtTheRateItSets) {
   auto world = make_world(slider_scene(1.0, 20.0, 1.0), GetParam());
   world->set_joint_state(0, 1, 0, 1.0);
