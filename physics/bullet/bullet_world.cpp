@@ -153,7 +153,16 @@ class EllipsoidShape final : public btConvexInternalShape {
     const btVector3 a2 = semi_axes_ * semi_axes_;
     inertia = mass / 5 * btVector3(a2.y() + a2.z(), a2.x() + a2.z(), a2.x() + a2.y());
   }
-  void getAabb(const btTransform& t, btVector3& lo, btVector3& hi) const override { getAabbSlow(t, lo, hi); }
+  // Closed form of Bullet's getAabbSlow, which asks for six support points (and adds the margin
+  // twice): the extent along world axis i is |core * row i of the basis|. Compound collisions ask
+  // for the object's box once per child shape of every nearby link.
+  void getAabb(const btTransform& t, btVector3& lo, btVector3& hi) const override {
+    const btMatrix3x3& r = t.getBasis();
+    const btScalar pad = 2 * getMargin();
+    const btVector3 half((r[0] * core_).length() + pad, (r[1] * core_).length() + pad, (r[2] * core_).length() + pad);
+    lo = t.getOrigin() - half;
+    hi = t.getOrigin() + half;
+  }
   const char* getName() const override { return "Ellipsoid"; }
 
  private:
