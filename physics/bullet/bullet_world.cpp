@@ -291,7 +291,7 @@ class BulletWorld final : public World {
   Scene scene_;
   std::unique_ptr<btDefaultCollisionConfiguration> configuration_;
   std::unique_ptr<PairDispatcher> dispatcher_;
-  std::unique_ptr<btSimpleBroadphase> broadphase_;
+  std::unique_ptr<btBroadphaseInterface> broadphase_;
   bullet::StepTrees trees_;  // this step's factorised trees, for the world and the solver
   std::unique_ptr<bullet::ContactSolver> solver_;
   std::unique_ptr<bullet::MultiBodyWorld> world_;
@@ -411,6 +411,53 @@ class PairDispatcher final : public btCollisionDispatcher {
   }
 };
 
+// Bullet's simple broad phase, swept over only the pairs the pair cache's filter lets through, in
+// Bullet's order. Its own sweep asks the cache about every pair of boxes at every step, though
+// the filter refuses most of them (the links of one hand) and its decisions are fixed per world.
+class FilteredBroadphase final : public btSimpleBroadphase {
+ public:
+  btBroadphaseProxy* createProxy(const btVector3& lo, const btVector3& hi, int shape_type, void* user, int group,
+                                 int mask, btDispatcher* dispatcher) override {
+    candidates_stale_ = true;
+    return btSimpleBroadphase::createProxy(lo, hi, shape_type, user, group, mask, dispatcher);
+  }
+  void destroyProxy(btBroadphaseProxy* proxy, btDispatcher* dispatcher) override {
+    candidates_stale_ = true;
+    btSimpleBroadphase::destroyProxy(proxy, dispatcher);
+  }
+
+  // btSimpleBroadphase::calculateOverlappingPairs without the refused pairs, which it could never add.
+  void calculateOverlappingPairs(btDispatcher* dispatcher) override {
+    if (candidates_stale_ || filter_ != m_pairCache->getOverlapFilterCallback()) find_candidates();
+    for (const auto& [p0, p1] : candidates_) {
+      if (aabbOverlap(p0, p1)) {
+        if (!m_pairCache->findPair(p0, p1)) m_pairCache->addOverlappingPair(p0, p1);
+      } else if (m_pairCache->findPair(p0, p1)) {
+        m_pairCache->removeOverlappingPair(p0, p1, dispatcher);
+      }
+    }
+  }
+
+ private:
+  void find_candidates() {
+    // Bullet's sweep removes pairs at once only with a cache that does not defer removals.
+    if (m_pairCache->hasDeferredRemoval()) throw std::logic_error("bullet: broad phase needs an immediate pair cache");
+    candidates_.clear();
+    for (int i = 0; i <= m_LastHandleIndex; ++i) {
+      if (m_pHandles[i].m_clientObject == nullptr) continue;
+      for (int j = i + 1; j <= m_LastHandleIndex; ++j)
+        if (m_pHandles[j].m_clientObject != nullptr && m_pairCache->needsBroadphaseCollision(&m_pHandles[i], &m_pHandles[j]))
+          candidates_.emplace_back(&m_pHandles[i], &m_pHandles[j]);
+    }
+    filter_ = m_pairCache->getOverlapFilterCallback();
+    candidates_stale_ = false;
+  }
+
+  std::vector<std::pair<btSimpleBroadphaseProxy*, btSimpleBroadphaseProxy*>> candidates_;
+  const btOverlapFilterCallback* filter_ = nullptr;
+  bool candidates_stale_ = true;
+};
+
 // Every collider's user pointer is its world's filter.
 const PairFilter& filter_of(const btCollisionObject* o) { return *static_cast<const PairFilter*>(o->getUserPointer()); }
 bool frictionless_pair(const btCollisionObject* a, const btCollisionObject* b) {
@@ -428,7 +475,7 @@ BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
 
   configuration_ = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher_ = std::make_unique<PairDispatcher>(configuration_.get());
-  broadphase_ = std::make_unique<btSimpleBroadphase>();
+  broadphase_ = std::make_unique<FilteredBroadphase>();
   solver_ = std::make_unique<bullet::ContactSolver>(trees_);
   world_ = std::make_unique<bullet::MultiBodyWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
                                                      configuration_.get(), trees_);
