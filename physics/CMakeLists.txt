@@ -6,11 +6,15 @@ add_library(goalbench_physics
   bullet/bullet_world.cpp
   bullet/drive_constraints.cpp
   bullet/contact_solver.cpp
+  bullet/contact_solver_sweeps.cpp
   bullet/tree_dynamics.cpp
   bullet/bullet_collision.cpp
   mujoco/mjcf.cpp
   mujoco/mujoco_world.cpp)
 target_include_directories(goalbench_physics PUBLIC include PRIVATE bullet mujoco)
+# The contact solver keeps Bullet's arithmetic, product then sum, no fused multiply-adds (Debian
+# builds Bullet for plain x86-64): its sweeps give the very sums of Bullet's own.
+set_source_files_properties(bullet/contact_solver_sweeps.cpp bullet/contact_solver.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(goalbench_physics SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
 target_link_libraries(goalbench_physics PUBLIC Eigen3::Eigen PRIVATE PkgConfig::BULLET ${MUJOCO_LIBRARY} ${CMAKE_DL_LIBS})
 
@@ -19,7 +23,7 @@ target_link_libraries(goalbench_physics PUBLIC Eigen3::Eigen PRIVATE PkgConfig::
 pkg_check_modules(BULLET_F32 IMPORTED_TARGET bullet)
 if(BULLET_F32_FOUND)
   add_library(goalbench_bullet_f32 MODULE src/scene.cpp bullet/bullet_world.cpp bullet/drive_constraints.cpp
-    bullet/contact_solver.cpp bullet/tree_dynamics.cpp)
+    bullet/contact_solver.cpp bullet/contact_solver_sweeps.cpp bullet/tree_dynamics.cpp)
   target_include_directories(goalbench_bullet_f32 PRIVATE include bullet)
   target_compile_definitions(goalbench_bullet_f32 PRIVATE GOALBENCH_BULLET_F32)
   target_link_libraries(goalbench_bullet_f32 PRIVATE Eigen3::Eigen PkgConfig::BULLET_F32)

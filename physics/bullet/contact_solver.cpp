@@ -7,10 +7,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace goalbench::physics::bullet {
 
 void ContactSolver::convertContacts(btPersistentManifold** manifolds, int count, const btContactSolverInfo& info) {
+  // Bullet's multibody world solves two friction directions in its implicit cone, which is all
+  // the backend asks of it; the rows below and the sweeps are that mode's.
+  if (!(info.m_solverMode & SOLVER_USE_2_FRICTION_DIRECTIONS) || (info.m_solverMode & SOLVER_DISABLE_IMPLICIT_CONE_FRICTION))
+    throw std::logic_error("bullet: the contact solver solves two friction directions in Bullet's implicit cone only");
   for (int i = 0; i < count; ++i) {
     btPersistentManifold* manifold = manifolds[i];
     if (!btMultiBodyLinkCollider::upcast(manifold->getBody0()) && !btMultiBodyLinkCollider::upcast(manifold->getBody1()))
@@ -19,15 +24,14 @@ void ContactSolver::convertContacts(btPersistentManifold** manifolds, int count,
       convert_link_contact(manifold, info);
   }
   convert_constraint_rows(info);
+  find_row_sparsity();
 }
 
 // As btMultiBodyConstraintSolver::convertMultiBodyContact.
 void ContactSolver::convert_link_contact(btPersistentManifold* manifold, const btContactSolverInfo& info) {
   auto* object0 = const_cast<btCollisionObject*>(manifold->getBody0());
   auto* object1 = const_cast<btCollisionObject*>(manifold->getBody1());
-  const bool two_directions = info.m_solverMode & SOLVER_USE_2_FRICTION_DIRECTIONS;
   int spinning_rows_left = 4;  // Bullet gives a manifold's first four points spinning and rolling friction
-  const bool cone = two_directions && !(info.m_solverMode & SOLVER_DISABLE_IMPLICIT_CONE_FRICTION);
   for (int j = 0; j < manifold->getNumContacts(); ++j) {
     btManifoldPoint& cp = manifold->getContactPoint(j);
     if (cp.getDistance() > manifold->getContactProcessingThreshold()) {
@@ -52,14 +56,14 @@ void ContactSolver::convert_link_contact(btPersistentManifold* manifold, const b
           applyAnisotropicFriction(object1, *direction, btCollisionObject::CF_ANISOTROPIC_ROLLING_FRICTION);
         }
         for (const btVector3* direction : {&cp.m_lateralFrictionDir1, &cp.m_lateralFrictionDir2})
-          add_row(cone ? m_multiBodyTorsionalFrictionContactConstraints : m_multiBodyFrictionContactConstraints,
-                  RowKind::Angular, *direction, manifold, cp, normal_index, cp.m_combinedRollingFriction, info);
+          add_row(m_multiBodyTorsionalFrictionContactConstraints, RowKind::Angular, *direction, manifold, cp,
+                  normal_index, cp.m_combinedRollingFriction, info);
       }
       --spinning_rows_left;
     }
     const bool cached = (info.m_solverMode & SOLVER_ENABLE_FRICTION_DIRECTION_CACHING) &&
                         (cp.m_contactPointFlags & BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED);
-    for (int d = 0; d < (two_directions ? 2 : 1); ++d) {
+    for (int d = 0; d < 2; ++d) {
       btVector3& direction = d == 0 ? cp.m_lateralFrictionDir1 : cp.m_lateralFrictionDir2;
       if (!cached) {
         applyAnisotropicFriction(object0, direction, btCollisionObject::CF_ANISOTROPIC_FRICTION);
@@ -68,7 +72,7 @@ void ContactSolver::convert_link_contact(btPersistentManifold* manifold, const b
       add_row(m_multiBodyFrictionContactConstraints, RowKind::Friction, direction, manifold, cp, normal_index,
               cp.m_combinedFriction, info);
     }
-    if (!cached && two_directions && (info.m_solverMode & SOLVER_DISABLE_VELOCITY_DEPENDENT_FRICTION_DIRECTION))
+    if (!cached && (info.m_solverMode & SOLVER_DISABLE_VELOCITY_DEPENDENT_FRICTION_DIRECTION))
       cp.m_contactPointFlags |= BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
     if (cached) {
       // Bullet drops the normal row's warm-start impulse here (its velocity change stays applied).
@@ -222,9 +226,8 @@ btScalar ContactSolver::setup_side(btMultiBodySolverConstraint& row, RowKind kin
 }
 
 void ContactSolver::apply_to_tree(const btMultiBodySolverConstraint& row, bool side_a, btScalar impulse) {
-  btMultiBody* body = side_a ? row.m_multiBodyA : row.m_multiBodyB;
+  const btMultiBody* body = side_a ? row.m_multiBodyA : row.m_multiBodyB;
   btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[side_a ? row.m_jacAindex : row.m_jacBindex];
-  body->applyDeltaVeeMultiDof2(delta, impulse);
   applyDeltaVee(delta, impulse, side_a ? row.m_deltaVelAindex : row.m_deltaVelBindex, body->getNumDofs() + 6);
 }
 
