@@ -63,8 +63,11 @@ class ContactSolver final : public btMultiBodyConstraintSolver {
   btScalar resolve_row(btMultiBodySolverConstraint& row, const RowSparsity& sparsity);
   btScalar resolve_cone_rows(btMultiBodySolverConstraint& first, const RowSparsity& first_sparsity,
                              btMultiBodySolverConstraint& second, const RowSparsity& second_sparsity);
+  // Bullet's change of the row's impulse towards its target, before its bounds.
+  btScalar unbounded_change(const btMultiBodySolverConstraint& row, const RowSparsity& sparsity);
   btScalar side_velocity_change(const btMultiBodySolverConstraint& row, bool side_a, const RowSide& side);
   void apply_side(const btMultiBodySolverConstraint& row, bool side_a, const RowSide& side, btScalar impulse);
+  void apply_row(const btMultiBodySolverConstraint& row, const RowSparsity& sparsity, btScalar impulse);
 
   const StepTrees& trees_;
   std::vector<int> nonzeros_;

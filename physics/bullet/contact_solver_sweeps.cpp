@@ -85,74 +85,67 @@ void ContactSolver::apply_side(const btMultiBodySolverConstraint& row, bool side
                             side_a ? row.m_angularComponentA : row.m_angularComponentB, impulse);
 }
 
-btScalar ContactSolver::resolve_row(btMultiBodySolverConstraint& row, const RowSparsity& sparsity) {
+btScalar ContactSolver::unbounded_change(const btMultiBodySolverConstraint& row, const RowSparsity& sparsity) {
   btScalar delta = row.m_rhs - btScalar(row.m_appliedImpulse) * row.m_cfm;
   const btScalar velocity_a = side_velocity_change(row, true, sparsity.a);
   const btScalar velocity_b = side_velocity_change(row, false, sparsity.b);
   delta -= velocity_a * row.m_jacDiagABInv;
   delta -= velocity_b * row.m_jacDiagABInv;
-  const btScalar sum = btScalar(row.m_appliedImpulse) + delta;
-  if (sum < row.m_lowerLimit) {
-    delta = row.m_lowerLimit - row.m_appliedImpulse;
-    row.m_appliedImpulse = row.m_lowerLimit;
-  } else if (sum > row.m_upperLimit) {
-    delta = row.m_upperLimit - row.m_appliedImpulse;
-    row.m_appliedImpulse = row.m_upperLimit;
+  return delta;
+}
+
+namespace {
+
+// Sets the row's impulse to `sum` (its impulse plus `delta`) held within [lower, upper]; returns
+// the change that leaves.
+btScalar bound_impulse(btMultiBodySolverConstraint& row, btScalar sum, btScalar delta, btScalar lower, btScalar upper) {
+  if (sum < lower) {
+    delta = lower - row.m_appliedImpulse;
+    row.m_appliedImpulse = lower;
+  } else if (sum > upper) {
+    delta = upper - row.m_appliedImpulse;
+    row.m_appliedImpulse = upper;
   } else {
     row.m_appliedImpulse = sum;
   }
-  apply_side(row, true, sparsity.a, delta);
-  apply_side(row, false, sparsity.b, delta);
-  return delta / row.m_jacDiagABInv;
+  return delta;
+}
+
+}  // namespace
+
+void ContactSolver::apply_row(const btMultiBodySolverConstraint& row, const RowSparsity& sparsity, btScalar impulse) {
+  apply_side(row, true, sparsity.a, impulse);
+  apply_side(row, false, sparsity.b, impulse);
+}
+
+btScalar ContactSolver::resolve_row(btMultiBodySolverConstraint& row, const RowSparsity& sparsity) {
+  const btScalar delta = unbounded_change(row, sparsity);
+  const btScalar change =
+      bound_impulse(row, btScalar(row.m_appliedImpulse) + delta, delta, row.m_lowerLimit, row.m_upperLimit);
+  apply_row(row, sparsity, change);
+  return change / row.m_jacDiagABInv;
 }
 
 // Two friction rows of one contact, clipped together to the disc of radius mu * normal impulse.
 btScalar ContactSolver::resolve_cone_rows(btMultiBodySolverConstraint& first, const RowSparsity& first_sparsity,
                                           btMultiBodySolverConstraint& second, const RowSparsity& second_sparsity) {
-  // Bullet takes the second row's unclipped sum first.
-  btScalar delta_second = second.m_rhs - btScalar(second.m_appliedImpulse) * second.m_cfm;
-  {
-    const btScalar velocity_a = side_velocity_change(second, true, second_sparsity.a);
-    const btScalar velocity_b = side_velocity_change(second, false, second_sparsity.b);
-    delta_second -= velocity_a * second.m_jacDiagABInv;
-    delta_second -= velocity_b * second.m_jacDiagABInv;
-  }
-  const btScalar sum_second = btScalar(second.m_appliedImpulse) + delta_second;
-  btScalar delta_first = first.m_rhs - btScalar(first.m_appliedImpulse) * first.m_cfm;
-  {
-    const btScalar velocity_a = side_velocity_change(first, true, first_sparsity.a);
-    const btScalar velocity_b = side_velocity_change(first, false, first_sparsity.b);
-    delta_first -= velocity_a * first.m_jacDiagABInv;
-    delta_first -= velocity_b * first.m_jacDiagABInv;
-  }
-  const btScalar sum_first = btScalar(first.m_appliedImpulse) + delta_first;
-
+  btScalar change_first = unbounded_change(first, first_sparsity);
+  btScalar change_second = unbounded_change(second, second_sparsity);
+  const btScalar sum_first = btScalar(first.m_appliedImpulse) + change_first;
+  const btScalar sum_second = btScalar(second.m_appliedImpulse) + change_second;
   if (sum_first * sum_first + sum_second * sum_second >= first.m_lowerLimit * second.m_lowerLimit) {
     const btScalar angle = btAtan2(sum_first, sum_second);
     const btScalar first_bound = btFabs(first.m_lowerLimit * btSin(angle));
     const btScalar second_bound = btFabs(second.m_lowerLimit * btCos(angle));
-    auto clip = [](btMultiBodySolverConstraint& row, btScalar sum, btScalar bound, btScalar& delta) {
-      if (sum < -bound) {
-        delta = -bound - row.m_appliedImpulse;
-        row.m_appliedImpulse = -bound;
-      } else if (sum > bound) {
-        delta = bound - row.m_appliedImpulse;
-        row.m_appliedImpulse = bound;
-      } else {
-        row.m_appliedImpulse = sum;
-      }
-    };
-    clip(first, sum_first, first_bound, delta_first);
-    clip(second, sum_second, second_bound, delta_second);
+    change_first = bound_impulse(first, sum_first, change_first, -first_bound, first_bound);
+    change_second = bound_impulse(second, sum_second, change_second, -second_bound, second_bound);
   } else {
     first.m_appliedImpulse = sum_first;
     second.m_appliedImpulse = sum_second;
   }
-  apply_side(first, true, first_sparsity.a, delta_first);
-  apply_side(first, false, first_sparsity.b, delta_first);
-  apply_side(second, true, second_sparsity.a, delta_second);
-  apply_side(second, false, second_sparsity.b, delta_second);
-  return delta_first / first.m_jacDiagABInv + delta_second / second.m_jacDiagABInv;
+  apply_row(first, first_sparsity, change_first);
+  apply_row(second, second_sparsity, change_second);
+  return change_first / first.m_jacDiagABInv + change_second / second.m_jacDiagABInv;
 }
 
 // As btMultiBodyConstraintSolver::solveSingleIteration, less its setPosUpdated(false) calls (a
