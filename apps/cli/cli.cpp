@@ -199,6 +199,13 @@ int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
                       "Probability that a training step takes a uniform random action instead of the policy's (the HER "
                       "baselines' random_eps; default 0)")
         ->check(CLI::Range(0.0, 1.0));
+    train->add_option("--replay-priority", t.replay_priority,
+                      "How SAC's batches pick episodes: uniform (default), or energy (energy-based prioritisation, Zhao "
+                      "& Tresp 2018: in proportion to the energy the object gains, the goal's first three coordinates "
+                      "taken as its position)")
+        ->check(CLI::IsMember({"uniform", "energy"}));
+    train->add_option("--energy-clip", t.energy_clip, "Energy-based replay: the clip of each step's energy gain (default 0.5)")
+        ->check(CLI::PositiveNumber);
     train->add_flag("--drop-goal-switches", t.drop_goal_switches,
                     "Never train on the step at which a new goal took effect (an ablation: with the goal stored per "
                     "step those transitions are correct)");

@@ -2,10 +2,27 @@
 
 #include "goalbench/learner/serialize.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
 namespace goalbench::learner {
+
+double trajectory_energy(Eigen::Ref<const RowMatrix> ag, double dt, double clip) {
+  if (ag.cols() < 3)
+    throw std::invalid_argument("the trajectory energy needs an achieved goal whose first three coordinates are a "
+                                "position; this one has " + std::to_string(ag.cols()));
+  constexpr double gravity = 9.81;
+  double energy = 0, previous = 0;
+  for (Eigen::Index t = 1; t < ag.rows(); ++t) {
+    const double kinetic = (ag.row(t).head<3>() - ag.row(t - 1).head<3>()).squaredNorm() / (2 * dt * dt);
+    const double current = gravity * (ag(t, 2) - ag(0, 2)) + kinetic;
+    energy += std::clamp(current - previous, 0.0, clip);
+    previous = current;
+  }
+  return energy;
+}
 
 ReplayBuffer::ReplayBuffer(Dimensions dims, std::int64_t capacity_transitions) : dims_(dims) {
   if (dims.observation <= 0 || dims.goal <= 0 || dims.action <= 0 || dims.max_episode_steps <= 0)
@@ -24,6 +41,48 @@ ReplayBuffer::ReplayBuffer(Dimensions dims, std::int64_t capacity_transitions) :
   actions_.resize(steps * dims.action);
 }
 
+void ReplayBuffer::set_episode_priority(EpisodePriority priority) {
+  if (stored_slots_ > 0) throw std::logic_error("the episode priority is set before any episode is stored");
+  priority_ = std::move(priority);
+  leaves_ = 1;
+  while (leaves_ < slots_) leaves_ *= 2;
+  priority_tree_.assign(priority_ ? 2 * static_cast<std::size_t>(leaves_) : 0, 0.0);
+}
+
+double ReplayBuffer::episode_priority(int slot) const {
+  return priority_ ? priority_tree_[static_cast<std::size_t>(leaves_) + slot] : 0.0;
+}
+
+double ReplayBuffer::checked_priority(double priority) {
+  if (!(priority >= 0) || !std::isfinite(priority))
+    throw std::invalid_argument("episode priority " + std::to_string(priority) + " is not a finite number >= 0");
+  return priority;
+}
+
+void ReplayBuffer::set_slot_priority(int slot, double priority) {
+  std::size_t i = static_cast<std::size_t>(leaves_) + slot;
+  priority_tree_[i] = priority;
+  for (i /= 2; i >= 1; i /= 2) priority_tree_[i] = priority_tree_[2 * i] + priority_tree_[2 * i + 1];
+}
+
+int ReplayBuffer::draw_prioritised_slot(std::mt19937_64& rng) const {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (;;) {
+    double mass = unit(rng) * priority_tree_[1];
+    std::size_t i = 1;
+    while (i < static_cast<std::size_t>(leaves_)) {
+      if (mass < priority_tree_[2 * i]) {
+        i = 2 * i;
+      } else {
+        mass -= priority_tree_[2 * i];
+        i = 2 * i + 1;
+      }
+    }
+    // Rounding can carry a draw at the very top past the last nonzero leaf; such a draw is redone.
+    if (priority_tree_[i] > 0) return static_cast<int>(i - leaves_);
+  }
+}
+
 void ReplayBuffer::store(const Episode& e) {
   const int L = e.length();
   const int T = dims_.max_episode_steps;
@@ -33,6 +92,8 @@ void ReplayBuffer::store(const Episode& e) {
       e.achieved_goals.cols() != dims_.goal || e.goals.rows() != L || e.goals.cols() != dims_.goal ||
       e.actions.cols() != dims_.action)
     throw std::invalid_argument("episode arrays do not match the replay buffer's dimensions");
+  // Checked before anything is written, so a refused episode leaves the buffer as it was.
+  const double priority = priority_ ? checked_priority(priority_(e.achieved_goals)) : 0.0;
   const int s = next_slot_;
   const std::size_t state0 = static_cast<std::size_t>(s) * (T + 1), step0 = static_cast<std::size_t>(s) * T;
   for (int t = 0; t <= L; ++t) {
@@ -45,6 +106,7 @@ void ReplayBuffer::store(const Episode& e) {
     for (int i = 0; i < dims_.goal; ++i) goals_[(step0 + t) * dims_.goal + i] = e.goals(t, i);
     for (int i = 0; i < dims_.action; ++i) actions_[(step0 + t) * dims_.action + i] = static_cast<float>(e.actions(t, i));
   }
+  if (priority_) set_slot_priority(s, priority);
   transitions_ += L - lengths_[s];
   lengths_[s] = L;
   next_slot_ = (next_slot_ + 1) % slots_;
@@ -66,13 +128,16 @@ void ReplayBuffer::sample(int batch_size, double future_p, std::mt19937_64& rng,
   out.episodes.resize(batch_size);
   std::uniform_int_distribution<int> pick_slot(0, pool - 1), pick_step(0, T - 1);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const bool prioritised = priority_ && recent_episodes <= 0 && priority_tree_[1] > 0;
   for (int b = 0; b < batch_size; ++b) {
     // Uniform over stored steps: a uniform (episode, step) pair, redrawn past the episode's end (and
     // at goal switches when they are dropped; t = 0 never is one, so a draw always exists).
-    int s, t;
+    // Prioritised: the episode by priority, then a step of it drawn the same way.
+    int s = 0, t = 0;
+    if (prioritised) s = draw_prioritised_slot(rng);
     do {
       // The pool counts back from the newest episode.
-      s = (next_slot_ - 1 - pick_slot(rng) + slots_) % slots_;
+      if (!prioritised) s = (next_slot_ - 1 - pick_slot(rng) + slots_) % slots_;
       t = pick_step(rng);
     } while (t >= lengths_[s] || (drop_goal_switches_ && goal_switched_[static_cast<std::size_t>(s) * T + t]));
     const std::size_t state = static_cast<std::size_t>(s) * (T + 1) + t, step = static_cast<std::size_t>(s) * T + t;
@@ -146,6 +211,14 @@ void ReplayBuffer::load(ByteReader& in) {
   stored_slots_ = stored;
   transitions_ = transitions;
   lengths_ = std::move(lengths);
+  if (priority_) {
+    std::fill(priority_tree_.begin(), priority_tree_.end(), 0.0);
+    for (int slot = 0; slot < stored_slots_; ++slot) {
+      const Eigen::Map<const RowMatrix> ag(achieved_goals_.data() + static_cast<std::size_t>(slot) * (T + 1) * dims_.goal,
+                                           lengths_[slot] + 1, dims_.goal);
+      set_slot_priority(slot, checked_priority(priority_(ag)));
+    }
+  }
 }
 
 }  // namespace goalbench::learner

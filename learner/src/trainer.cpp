@@ -237,6 +237,8 @@ nlohmann::json to_json(const TrainOptions& o) {
           {"checkpoint_buffer", o.checkpoint_buffer},
           {"random_action_prob", o.random_action_prob},
           {"drop_goal_switches", o.drop_goal_switches},
+          {"replay_priority", o.replay_priority},
+          {"energy_clip", o.energy_clip},
           {"curriculum", o.curriculum},
           {"sac", sac}};
 }
@@ -265,6 +267,9 @@ TrainOptions train_options_from_json(const nlohmann::json& j) {
   if (j.contains("curriculum")) o.curriculum = j["curriculum"];
   o.random_action_prob = field<double>(j, "random_action_prob", where);
   o.drop_goal_switches = field<bool>(j, "drop_goal_switches", where);
+  // Run directories written before prioritised replay existed sampled uniformly.
+  if (j.contains("replay_priority")) o.replay_priority = field<std::string>(j, "replay_priority", where);
+  if (j.contains("energy_clip")) o.energy_clip = field<double>(j, "energy_clip", where);
   const auto sac = field<nlohmann::json>(j, "sac", where);
   const std::string sw = where + " sac";
   o.sac.hidden = field<std::vector<int>>(sac, "hidden", sw);
@@ -329,6 +334,9 @@ Trainer::Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFa
   if (!(o.her_k > 0)) throw std::invalid_argument("the HER k must be positive");
   if (!(o.random_action_prob >= 0 && o.random_action_prob <= 1))
     throw std::invalid_argument("--random-actions must be a probability in [0, 1]");
+  if (o.replay_priority != "uniform" && o.replay_priority != "energy")
+    throw std::invalid_argument("--replay-priority '" + o.replay_priority + "' is not one of uniform, energy");
+  if (!(o.energy_clip > 0) || !std::isfinite(o.energy_clip)) throw std::invalid_argument("--energy-clip must be positive");
   for (int i = 0; i < o.envs; ++i) envs_.push_back(make_task_env(o));
   reward_env_ = make_task_env(o);
   spec_ = envs_.front()->spec();
@@ -340,6 +348,14 @@ Trainer::Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFa
       ReplayBuffer::Dimensions{spec_.observation_dim, spec_.goal_dim, spec_.action_dim, spec_.max_episode_steps},
       std::max<std::int64_t>(o.buffer_capacity, spec_.max_episode_steps));
   buffer_->set_drop_goal_switches(o.drop_goal_switches);
+  if (o.replay_priority == "energy") {
+    if (spec_.goal_dim < 3)
+      throw std::invalid_argument("--replay-priority energy needs a goal whose first three coordinates are a position; " +
+                                  spec_.id + "'s goal has " + std::to_string(spec_.goal_dim));
+    const double dt = reward_env_->world().scene().timestep * spec_.substeps;
+    buffer_->set_episode_priority(
+        [dt, clip = o.energy_clip](Eigen::Ref<const RowMatrix> ag) { return trajectory_energy(ag, dt, clip); });
+  }
   sample_rng_.seed(derive_seed(o.seed, kSampleStream, 0));
   next_eval_at_ = o.eval_every;
   if (selectors) selector_ = selectors(options_, *agent_, spec_);

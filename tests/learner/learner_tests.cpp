@@ -336,6 +336,111 @@ TEST_F(HerBuffer, RoundTripsThroughSaveAndLoad) {
   EXPECT_EQ(a.next_observations, b.next_observations);
 }
 
+// Episodes 0, 1, 2 of the fixture get priorities 1, 3, 0, told apart by their achieved goals.
+EpisodePriority priorities_by_episode(const std::vector<RecordedEpisode>& episodes) {
+  return [&episodes](Eigen::Ref<const RowMatrix> ag) {
+    const double priority[] = {1, 3, 0};
+    for (std::size_t k = 0; k < episodes.size(); ++k)
+      if (ag == episodes[k].episode.achieved_goals) return priority[k];
+    throw std::logic_error("an episode the test did not record");
+  };
+}
+
+TEST_F(HerBuffer, PrioritisedReplayDrawsEpisodesInProportionToTheirPriority) {
+  ReplayBuffer buffer(dims_of(env->spec()), 1000);
+  buffer.set_episode_priority(priorities_by_episode(episodes));
+  for (const auto& e : episodes) buffer.store(e.episode);
+  EXPECT_EQ(buffer.episode_priority(1), 3.0);
+  std::mt19937_64 rng(5);
+  TransitionBatch batch;
+  const int n = 8000;
+  buffer.sample(n, 0.8, rng, *env, false, batch);
+  std::map<int, int> seen;
+  for (int i = 0; i < n; ++i) seen[episode_of(episodes, batch, i)]++;
+  // 1 : 3 : 0; the binomial standard error of 1/4 over 8000 draws is 0.005.
+  EXPECT_NEAR(seen[0] / double(n), 0.25, 0.02);
+  EXPECT_NEAR(seen[1] / double(n), 0.75, 0.02);
+  EXPECT_EQ(seen.count(2), 0u) << "an episode of priority 0 is never drawn";
+  EXPECT_EQ(seen.count(-1), 0u);
+  // Steps within the drawn episode stay uniform, and HER still relabels with its future goals.
+  int early = 0, relabelled = 0;
+  for (int i = 0; i < n; ++i) {
+    early += batch.steps[i] < 25;
+    relabelled += batch.relabelled[i];
+  }
+  EXPECT_NEAR(early / double(n), 0.5, 0.03);
+  EXPECT_NEAR(relabelled / double(n), 0.8, 0.03);
+  // The normaliser's draws from the newest episodes stay uniform: the newest is episode 2.
+  buffer.sample(100, 0.0, rng, *env, false, batch, 1);
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(episode_of(episodes, batch, i), 2);
+}
+
+TEST_F(HerBuffer, PrioritisedReplayIsUniformWhileEveryPriorityIsZero) {
+  ReplayBuffer buffer(dims_of(env->spec()), 1000);
+  buffer.set_episode_priority([](Eigen::Ref<const RowMatrix>) { return 0.0; });
+  for (const auto& e : episodes) buffer.store(e.episode);
+  std::mt19937_64 rng(6);
+  TransitionBatch batch;
+  const int n = 6000;
+  buffer.sample(n, 0.0, rng, *env, false, batch);
+  std::map<int, int> seen;
+  for (int i = 0; i < n; ++i) seen[episode_of(episodes, batch, i)]++;
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(seen[k] / double(n), 1.0 / 3, 0.025) << "episode " << k;
+}
+
+TEST_F(HerBuffer, PrioritiesComeBackWithALoadedBuffer) {
+  ReplayBuffer buffer(dims_of(env->spec()), 1000);
+  buffer.set_episode_priority(priorities_by_episode(episodes));
+  for (const auto& e : episodes) buffer.store(e.episode);
+  ByteWriter w;
+  buffer.save(w);
+  ReplayBuffer loaded(dims_of(env->spec()), 1000);
+  loaded.set_episode_priority(priorities_by_episode(episodes));
+  ByteReader r(w.bytes().data(), w.bytes().size(), "buffer");
+  loaded.load(r);
+  for (int slot = 0; slot < 3; ++slot) EXPECT_EQ(loaded.episode_priority(slot), buffer.episode_priority(slot));
+  std::mt19937_64 rng_a(9), rng_b(9);
+  TransitionBatch a, b;
+  buffer.sample(500, 0.8, rng_a, *env, false, a);
+  loaded.sample(500, 0.8, rng_b, *env, false, b);
+  EXPECT_EQ(a.next_observations, b.next_observations);
+  EXPECT_EQ(a.goals, b.goals);
+}
+
+TEST(ReplayBuffer, RefusesANegativeOrNonFinitePriority) {
+  ReplayBuffer buffer({4, 3, 1, 10}, 100);
+  Episode e;
+  e.observations = RowMatrix::Zero(11, 4);
+  e.achieved_goals = RowMatrix::Zero(11, 3);
+  e.goals = RowMatrix::Zero(10, 3);
+  e.actions = RowMatrix::Zero(10, 1);
+  buffer.set_episode_priority([](Eigen::Ref<const RowMatrix>) { return -1.0; });
+  EXPECT_THROW(buffer.store(e), std::invalid_argument);
+  buffer.set_episode_priority([](Eigen::Ref<const RowMatrix>) { return NAN; });
+  EXPECT_THROW(buffer.store(e), std::invalid_argument);
+  EXPECT_EQ(buffer.transitions(), 0) << "a refused episode is not stored";
+}
+
+// Zhao & Tresp's trajectory energy on hand-made object paths (dt 0.04, Fetch's control step).
+TEST(TrajectoryEnergy, CountsTheEnergyTheObjectGains) {
+  const double dt = 0.04;
+  RowMatrix still = RowMatrix::Zero(51, 3);
+  still.col(2).setConstant(0.42);
+  EXPECT_EQ(trajectory_energy(still, dt, 0.5), 0.0) << "an object that never moves";
+  // Pushed along x at 0.1 m/s for 10 steps, then at rest: kinetic 0.005 gained once, then lost.
+  RowMatrix pushed = still;
+  for (int t = 1; t <= 50; ++t) pushed(t, 0) = 0.004 * std::min(t, 10);
+  EXPECT_NEAR(trajectory_energy(pushed, dt, 0.5), 0.5 * 0.1 * 0.1, 1e-12);
+  // Lifted by 1 cm a step for 10 steps (0.25 m/s): each step gains 9.81 * 0.01, the first also
+  // the kinetic 0.03125; held there, nothing more.
+  RowMatrix lifted = still;
+  for (int t = 1; t <= 50; ++t) lifted(t, 2) = 0.42 + 0.01 * std::min(t, 10);
+  EXPECT_NEAR(trajectory_energy(lifted, dt, 0.5), 10 * 9.81 * 0.01 + 0.5 * 0.25 * 0.25, 1e-12);
+  // Each step's gain is clipped: the lift's first step gains 0.129, clipped to 0.1 (the rest are 0.098).
+  EXPECT_NEAR(trajectory_energy(lifted, dt, 0.1), 0.1 + 9 * 9.81 * 0.01, 1e-12);
+  EXPECT_THROW(trajectory_energy(RowMatrix::Zero(51, 2), dt, 0.5), std::invalid_argument);
+}
+
 TEST(ReplayBuffer, RefusesEpisodesOfTheWrongShape) {
   ReplayBuffer buffer({4, 2, 1, 10}, 100);
   Episode e;

@@ -171,6 +171,8 @@ TEST(Trainer, ResumesARunWrittenBeforeLaterOptions) {
   Trainer(small_run(400), old).run();
   auto strip = [](nlohmann::json j) {
     j.erase("target_update_every");
+    j.erase("replay_priority");
+    j.erase("energy_clip");
     j.at("sac").erase("action_l2");
     return j;
   };
@@ -190,6 +192,43 @@ TEST(Trainer, ResumesARunWrittenBeforeLaterOptions) {
   Trainer::resume(old, 600)->run();
   EXPECT_EQ(without_timing(csv(fs::path(whole) / "metrics.csv")), without_timing(csv(fs::path(old) / "metrics.csv")));
   EXPECT_EQ(read_file(fs::path(whole) / "policy.bin"), read_file(fs::path(old) / "policy.bin"));
+}
+
+// Energy-prioritised replay on FetchReach (the gripper is the goal's point mass): it changes what
+// is learned, and a resumed run still continues exactly (the priorities are rebuilt on load).
+TEST(Trainer, EnergyPrioritisedReplayResumesExactly) {
+  TrainOptions o = small_run(600);
+  o.replay_priority = "energy";
+  const std::string uniform = fresh_dir("uniform_replay"), whole = fresh_dir("energy_whole"),
+                    resumed = fresh_dir("energy_resumed");
+  Trainer(small_run(600), uniform).run();
+  Trainer(o, whole).run();
+  TrainOptions first = o;
+  first.steps = 400;
+  Trainer(first, resumed).run();
+  Trainer::resume(resumed, 600)->run();
+  const auto w = without_timing(csv(fs::path(whole) / "metrics.csv"));
+  EXPECT_EQ(w, without_timing(csv(fs::path(resumed) / "metrics.csv")));
+  EXPECT_EQ(read_file(fs::path(whole) / "policy.bin"), read_file(fs::path(resumed) / "policy.bin"));
+  EXPECT_NE(read_file(fs::path(whole) / "policy.bin"), read_file(fs::path(uniform) / "policy.bin"));
+  EXPECT_EQ(read_run_config(whole).replay_priority, "energy");
+}
+
+TEST(Trainer, RefusesEnergyReplayForAGoalWithoutAPosition) {
+  TrainOptions o = small_run(200);
+  o.task = "MazeA-v0";
+  o.replay_priority = "energy";
+  const std::string dir = fresh_dir("energy_maze");
+  try {
+    Trainer t(o, dir);
+    FAIL() << "a 2-D goal was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("MazeA-v0"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(fs::path(dir) / "config.json")) << "nothing is written for a refused run";
+  o.task = "FetchPush-v1";
+  o.replay_priority = "energetic";
+  EXPECT_THROW(Trainer(o, dir), std::invalid_argument);
 }
 
 TEST(Trainer, RefusesACorruptCheckpointAndLeavesTheRunIntact) {

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <functional>
 #include <random>
 #include <vector>
 
@@ -45,6 +46,16 @@ struct TransitionBatch {
   std::vector<int> episodes;  // the buffer slot of its episode
 };
 
+// A stored episode's replay priority, from its achieved goals ((L + 1) x goal_dim); finite, >= 0.
+using EpisodePriority = std::function<double(Eigen::Ref<const RowMatrix> achieved_goals)>;
+
+// The trajectory energy of Zhao & Tresp's energy-based prioritisation (CoRL 2018) for an object of
+// unit mass whose position is the achieved goal's first three coordinates (z up): with
+// E_t = 9.81 (z_t - z_0) + |p_t - p_{t-1}|^2 / (2 dt^2) for t >= 1 and E_0 = 0, the sum over steps of
+// the energy gained, each step's gain clipped to [0, clip]. An episode where the object never
+// moves has energy 0. Throws std::invalid_argument for fewer than three goal coordinates.
+double trajectory_energy(Eigen::Ref<const RowMatrix> achieved_goals, double dt, double clip);
+
 class ReplayBuffer {
  public:
   struct Dimensions {
@@ -57,12 +68,18 @@ class ReplayBuffer {
 
   void store(const Episode& episode);
 
+  // Prioritised replay by episode: with a priority set, draws from the whole buffer pick an episode
+  // with probability proportional to its priority (uniformly while every priority is 0), then a
+  // uniform step of it; draws from the newest episodes stay uniform. Set it before storing.
+  void set_episode_priority(EpisodePriority priority);
+  double episode_priority(int slot) const;  // the priority of the episode in a slot (0 if none)
+
   // The ablation of method.md: never sample the step at which a new goal took effect (t > 0 with
   // g_t != g_{t-1}). Off by default: with the goal stored per step those transitions are correct.
   void set_drop_goal_switches(bool drop) { drop_goal_switches_ = drop; }
 
   // B transitions drawn uniformly from all stored steps (or from the `recent_episodes` newest
-  // episodes when that is positive). With probability future_p a transition's goal is replaced by
+  // episodes when that is positive; by priority from all episodes when one is set). With probability future_p a transition's goal is replaced by
   // the achieved goal of a uniformly chosen later step of its episode (t' in t+1 .. L), HER's
   // "future" strategy. Rewards come from env.compute_reward for every transition; terminals are
   // the successes when `terminate_on_success`. Reuses `out`'s storage.
@@ -76,9 +93,14 @@ class ReplayBuffer {
 
   void save(ByteWriter& out) const;
   // Refuses (through the reader's error) a buffer of other dimensions or inconsistent lengths.
+  // Priorities are not stored: they are recomputed from the loaded achieved goals.
   void load(ByteReader& in);
 
  private:
+  static double checked_priority(double priority);  // throws std::invalid_argument unless finite and >= 0
+  void set_slot_priority(int slot, double priority);
+  int draw_prioritised_slot(std::mt19937_64& rng) const;
+
   Dimensions dims_;
   int slots_ = 0;
   int next_slot_ = 0;
@@ -92,6 +114,12 @@ class ReplayBuffer {
   std::vector<double> achieved_goals_;
   std::vector<double> goals_;
   std::vector<float> actions_;
+  EpisodePriority priority_;
+  // A sum tree over the slots: leaf i at priority_tree_[leaves_ + i], each node the sum of its two
+  // children, recomputed from them on every change so the sums depend only on the leaves (an exact
+  // resume draws the same episodes).
+  int leaves_ = 0;
+  std::vector<double> priority_tree_;
 };
 
 }  // namespace goalbench::learner

@@ -45,6 +45,11 @@ struct TrainOptions {
   bool checkpoint_buffer = true;    // the replay buffer goes into checkpoint.bin (exact resume)
   double random_action_prob = 0.0;  // training steps that take a uniform random action (baselines' random_eps)
   bool drop_goal_switches = false;  // never train on the step at which a new goal took effect (ablation)
+  // How SAC's batches pick episodes: "uniform", or "energy" (Zhao & Tresp's energy-based
+  // prioritisation: in proportion to trajectory_energy of the achieved goals, each step's gain
+  // clipped to energy_clip; their FetchPickAndPlace setting is 0.5).
+  std::string replay_priority = "uniform";
+  double energy_clip = 0.5;
   SacOptions sac;
   bool gamma_set = false;  // false: gamma = 1 - 1 / max_episode_steps
   // The goal selector's options as its module writes them (null: the task's own goal, one per
