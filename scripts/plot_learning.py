@@ -4,6 +4,8 @@
 Runs whose config.json agree in everything but the seed (and the step budget) are one
 configuration: drawn as the mean over seeds with a 95% confidence band (Student t on the
 seeds, at each evaluation step all the runs reached). A configuration of one run is its curve.
+Configurations are labelled by task, algorithm and method, and by every option in which they
+differ from one another. A Markdown table of the same numbers goes to standard output.
 """
 
 import argparse
@@ -35,16 +37,71 @@ def read_run(path):
     return config, steps, success
 
 
-def label_of(config):
+def flatten(config, prefix=""):
+    flat = {}
+    for key, value in config.items():
+        if isinstance(value, dict):
+            flat.update(flatten(value, prefix + key + "."))
+        else:
+            flat[prefix + key] = value if isinstance(value, str) else json.dumps(value)
+    return flat
+
+
+def label_of(config, differing):
     method = (config.get("curriculum") or {}).get("method", "random")
     algorithm = "SAC+HER" if config.get("her") else "SAC"
-    return f'{config["task"]} {algorithm} {method} ({config["backend"]})'
+    label = f'{config["task"]} {algorithm} {method} ({config["backend"]})'
+    flat = flatten(config)
+    named = {"task", "her", "algorithm", "backend", "curriculum.method"}
+    extra = [f"{key.split('.')[-1]}={flat.get(key, 'unset')}" for key in differing if key not in named]
+    return label + (", " + ", ".join(extra) if extra else "")
+
+
+def mean_sd(values):
+    n = len(values)
+    mean = sum(values) / n
+    sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1)) if n > 1 else 0.0
+    return mean, sd
+
+
+def print_table(groups, labels, at, reach):
+    """One row per configuration: mean ± sd over seeds at each step of `at` (default: the last
+    step all its runs reached), the seeds' values at the last of them, and, with `reach`, the
+    first evaluation step at which each seed reached it."""
+    rows = []
+    for key, runs in groups.items():
+        common = sorted(set.intersection(*(set(s) for _, s, _ in runs)))
+        steps = at or common[-1:]
+        cells = [labels[key], str(len(runs))]
+        for step in steps:
+            if step not in common:
+                cells.append("n/a")
+                continue
+            mean, sd = mean_sd([succ[s.index(step)] for _, s, succ in runs])
+            cells.append(f"{mean:.2f}" + (f" ± {sd:.2f}" if len(runs) > 1 else ""))
+        last = steps[-1]
+        cells.append(", ".join(f"{succ[s.index(last)]:.2f}" if last in s else "n/a" for _, s, succ in runs))
+        if reach is not None:
+            first = [next((st for st, v in zip(s, succ) if v >= reach), None) for _, s, succ in runs]
+            cells.append(", ".join(f"{f:,}" if f is not None else "not reached" for f in first))
+        rows.append(cells)
+    steps_shown = at or ["last"]
+    header = ["configuration", "seeds"] + [f"{s:,}" if isinstance(s, int) else s for s in steps_shown]
+    header.append(f"per seed at {steps_shown[-1]:,}" if isinstance(steps_shown[-1], int) else "per seed at the last")
+    if reach is not None:
+        header.append(f"first step >= {reach:g}")
+    print("| " + " | ".join(header) + " |")
+    print("|" + "---|" * len(header))
+    for cells in rows:
+        print("| " + " | ".join(cells) + " |")
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", required=True, help="image to write; the format follows the extension")
     parser.add_argument("--title", default=None)
+    parser.add_argument("--at", default="", help="comma-separated environment steps for the table")
+    parser.add_argument("--reach", type=float, default=None, help="success rate whose first step the table gives")
     parser.add_argument("runs", nargs="+", help="run directories")
     args = parser.parse_args()
 
@@ -55,10 +112,17 @@ def main():
             sys.exit(f"{path}: metrics.csv has no rows yet")
         key = {k: v for k, v in config.items() if k not in ("seed", "steps")}
         groups.setdefault(json.dumps(key, sort_keys=True), []).append((config, steps, success))
+    at = [int(a) for a in args.at.split(",") if a]
+
+    flats = [flatten(runs[0][0]) for runs in groups.values()]
+    keys = sorted(set().union(*flats) - {"seed", "steps"})
+    differing = [k for k in keys if len({f.get(k) for f in flats}) > 1]
+    labels = {key: label_of(runs[0][0], differing) for key, runs in groups.items()}
+    print_table(groups, labels, at, args.reach)
 
     fig, ax = plt.subplots(figsize=(7, 4.2))
-    for runs in groups.values():
-        label = label_of(runs[0][0])
+    for key, runs in groups.items():
+        label = labels[key]
         if len(runs) == 1:
             _, steps, success = runs[0]
             ax.plot(steps, success, marker="o", markersize=3, label=f"{label}, seed {runs[0][0]['seed']}")

@@ -261,10 +261,16 @@ int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
     PlotOptions plot_options;
     CLI::App* plot = app.add_subcommand(
         "plot", "Success rate against environment steps from run directories; runs of one configuration (all but the "
-                "seed) become their mean with a 95% confidence band.");
+                "seed) become their mean with a 95% confidence band; the same numbers are printed as a Markdown table.");
     plot->add_option("runs", plot_options.run_dirs, "Run directories")->required()->check(CLI::ExistingDirectory);
     plot->add_option("--out", plot_options.out, "PNG (or SVG, PDF) file to write")->required();
     plot->add_option("--title", plot_options.title, "Plot title (default: the task ids)");
+    plot->add_option("--at", plot_options.table_steps,
+                     "Environment steps of the printed table's columns: mean ± sd over seeds (default: the last step)")
+        ->delimiter(',')
+        ->check(CLI::PositiveNumber);
+    plot->add_option("--reach", plot_options.reach, "The table also gives each seed's first evaluation step at this success rate")
+        ->check(CLI::Range(0.0, 1.0));
 
     // ---- render, bench render ----
     RenderCommandOptions render_options;

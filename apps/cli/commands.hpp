@@ -101,14 +101,16 @@ struct PlotOptions {
   std::vector<std::string> run_dirs;
   std::string out;
   std::string title;
+  std::vector<std::int64_t> table_steps;  // the table's columns (default: the last step)
+  std::optional<double> reach;            // the table also gives each seed's first step at this success
 };
 int run_plot(const PlotOptions& options, std::ostream& out, std::ostream& err);
 
 // Runs PYTHON scripts/<script_name> --out OUTPUT.tmp.EXT OPTIONS... INPUTS... (PYTHON: $GOALBENCH_PYTHON or
 // /usr/bin/python3, which has matplotlib), then renames the image to OUTPUT. Throws
 // std::runtime_error naming the command and why if it cannot run, fails or writes nothing; no
-// file is left under OUTPUT then.
-void run_plot_script(const std::string& script_name, const std::filesystem::path& output,
+// file is left under OUTPUT then. Returns what the script printed.
+std::string run_plot_script(const std::string& script_name, const std::filesystem::path& output,
                      const std::vector<std::string>& inputs, const std::vector<std::string>& options = {});
 
 // A free camera: each field given replaces the chosen camera's (render, bench render).

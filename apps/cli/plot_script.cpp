@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 extern char** environ;
 
@@ -27,6 +28,11 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 std::string last_line(const fs::path& log) {
   std::ifstream in(log);
   std::string line, last;
@@ -39,7 +45,7 @@ std::string last_line(const fs::path& log) {
 
 }  // namespace
 
-void run_plot_script(const std::string& script_name, const fs::path& output, const std::vector<std::string>& inputs,
+std::string run_plot_script(const std::string& script_name, const fs::path& output, const std::vector<std::string>& inputs,
                      const std::vector<std::string>& options) {
   const char* python_env = std::getenv("GOALBENCH_PYTHON");
   const std::string python = python_env && *python_env ? python_env : "/usr/bin/python3";
@@ -101,7 +107,9 @@ void run_plot_script(const std::string& script_name, const fs::path& output, con
   if (!fs::is_regular_file(tmp, ec)) fail("wrote no image" + detail);
   fs::rename(tmp, output, ec);
   if (ec) fail("ran, but renaming '" + tmp.string() + "' to '" + output.string() + "' failed: " + ec.message());
+  std::string text = read_text(log);
   cleanup();
+  return text;
 }
 
 }  // namespace goalbench::cli

@@ -144,10 +144,35 @@ TEST(PlotCommand, DrawsLearningCurvesOverSeeds) {
               0);
     args.push_back(dir.string());
   }
+  // A third configuration differs in one option: the labels name it.
+  const fs::path energy = tmp / "energy";
+  ASSERT_EQ(run({"train", "--task", "FetchReach-v1", "--steps", "200", "--seed", "1", "--out", energy.string(), "--hidden",
+                 "16", "--batch-size", "16", "--eval-every", "100", "--eval-episodes", "2", "--replay-priority", "energy",
+                 "--quiet"})
+                .code,
+            0);
+  args.push_back(energy.string());
   const fs::path png = tmp / "curve.png";
-  args.insert(args.end(), {"--out", png.string()});
+  args.insert(args.end(), {"--out", png.string(), "--at", "100,200", "--reach", "0"});
   const Result r = run(args);
   ASSERT_EQ(r.code, 0) << r.err;
+  // The table: the two seeds' mean and sample sd at 200 steps, their values, their first step at
+  // success >= 0 (the first evaluation).
+  auto success_at = [](const fs::path& dir, const std::string& step) {
+    std::ifstream in(dir / "metrics.csv");
+    std::string line;
+    while (std::getline(in, line))
+      if (line.rfind(step + ",", 0) == 0) return std::stod(line.substr(line.find(',', line.find(',', step.size() + 1) + 1) + 1));
+    return -1.0;
+  };
+  const double a = success_at(tmp / "seed1", "200"), b = success_at(tmp / "seed2", "200");
+  ASSERT_GE(a, 0.0);
+  char cells[128];
+  std::snprintf(cells, sizeof cells, "| %.2f ± %.2f | %.2f, %.2f | 100, 100 |", (a + b) / 2, std::abs(a - b) / std::sqrt(2.0), a,
+                b);
+  EXPECT_NE(r.out.find("| FetchReach-v1 SAC+HER random (bullet), replay_priority=uniform | 2 | "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(cells), std::string::npos) << cells << "\n" << r.out;
+  EXPECT_NE(r.out.find("| FetchReach-v1 SAC+HER random (bullet), replay_priority=energy | 1 | "), std::string::npos) << r.out;
   ASSERT_TRUE(fs::is_regular_file(png));
   std::ifstream f(png, std::ios::binary);
   char magic[8];
