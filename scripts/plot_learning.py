@@ -26,9 +26,19 @@ T95 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.
        2.045, 2.042]
 
 
+# Options that run directories written before they existed lack, at the value those runs used
+# (as learner::train_options_from_json reads them), so such runs group with their like.
+LATER_OPTIONS = {"target_update_every": 0, "replay_priority": "uniform", "energy_clip": 0.5}
+LATER_SAC_OPTIONS = {"action_l2": 0.0}
+
+
 def read_run(path):
     with open(os.path.join(path, "config.json")) as f:
         config = json.load(f)
+    config = {**LATER_OPTIONS, **config}
+    config["sac"] = {**LATER_SAC_OPTIONS, **config.get("sac", {})}
+    if "parallel_critics" in config["sac"]:  # the option's earlier name
+        config["sac"]["parallel_update"] = config["sac"].pop("parallel_critics")
     steps, success = [], []
     with open(os.path.join(path, "metrics.csv")) as f:
         for row in csv.DictReader(f):
