@@ -237,6 +237,13 @@ int episode_of(const std::vector<RecordedEpisode>& episodes, const TransitionBat
   return -1;
 }
 
+// How many of a batch's transitions came from each recorded episode (-1: from none of them).
+std::map<int, int> draws_per_episode(const std::vector<RecordedEpisode>& episodes, const TransitionBatch& b) {
+  std::map<int, int> seen;
+  for (int i = 0; i < static_cast<int>(b.steps.size()); ++i) seen[episode_of(episodes, b, i)]++;
+  return seen;
+}
+
 TEST_F(HerBuffer, StoresTheGoalInForceWhenEachActionWasTaken) {
   ReplayBuffer buffer(dims_of(env->spec()), 1000);
   for (const auto& e : episodes) buffer.store(e.episode);
@@ -302,8 +309,7 @@ TEST_F(HerBuffer, OverwritesTheOldestEpisodeWhenFull) {
   std::mt19937_64 rng(4);
   TransitionBatch batch;
   buffer.sample(500, 0.0, rng, *env, false, batch);
-  std::map<int, int> seen;
-  for (int i = 0; i < 500; ++i) seen[episode_of(episodes, batch, i)]++;
+  std::map<int, int> seen = draws_per_episode(episodes, batch);
   EXPECT_EQ(seen.count(0), 0u) << "the first episode was overwritten";
   EXPECT_GT(seen[1], 0);
   EXPECT_GT(seen[2], 0);
@@ -355,8 +361,7 @@ TEST_F(HerBuffer, PrioritisedReplayDrawsEpisodesInProportionToTheirPriority) {
   TransitionBatch batch;
   const int n = 8000;
   buffer.sample(n, 0.8, rng, *env, false, batch);
-  std::map<int, int> seen;
-  for (int i = 0; i < n; ++i) seen[episode_of(episodes, batch, i)]++;
+  std::map<int, int> seen = draws_per_episode(episodes, batch);
   // 1 : 3 : 0; the binomial standard error of 1/4 over 8000 draws is 0.005.
   EXPECT_NEAR(seen[0] / double(n), 0.25, 0.02);
   EXPECT_NEAR(seen[1] / double(n), 0.75, 0.02);
@@ -383,8 +388,7 @@ TEST_F(HerBuffer, PrioritisedReplayIsUniformWhileEveryPriorityIsZero) {
   TransitionBatch batch;
   const int n = 6000;
   buffer.sample(n, 0.0, rng, *env, false, batch);
-  std::map<int, int> seen;
-  for (int i = 0; i < n; ++i) seen[episode_of(episodes, batch, i)]++;
+  std::map<int, int> seen = draws_per_episode(episodes, batch);
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(seen[k] / double(n), 1.0 / 3, 0.025) << "episode " << k;
 }
 
