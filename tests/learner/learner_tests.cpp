@@ -318,14 +318,23 @@ TEST_F(HerBuffer, OverwritesTheOldestEpisodeWhenFull) {
   for (int i = 0; i < 200; ++i) EXPECT_EQ(episode_of(episodes, batch, i), 2);
 }
 
+// `buffer` through save and load, into a buffer of its capacity given `priority` first.
+std::unique_ptr<ReplayBuffer> reloaded(const ReplayBuffer& buffer, const EpisodePriority& priority = {}) {
+  ByteWriter w;
+  buffer.save(w);
+  auto loaded = std::make_unique<ReplayBuffer>(
+      buffer.dimensions(), std::int64_t{buffer.capacity_episodes()} * buffer.dimensions().max_episode_steps);
+  if (priority) loaded->set_episode_priority(priority);
+  ByteReader r(w.bytes().data(), w.bytes().size(), "buffer");
+  loaded->load(r);
+  return loaded;
+}
+
 TEST_F(HerBuffer, RoundTripsThroughSaveAndLoad) {
   ReplayBuffer buffer(dims_of(env->spec()), 1000);
   for (const auto& e : episodes) buffer.store(e.episode);
-  ByteWriter w;
-  buffer.save(w);
-  ReplayBuffer loaded(dims_of(env->spec()), 1000);
-  ByteReader r(w.bytes().data(), w.bytes().size(), "buffer");
-  loaded.load(r);
+  const auto loaded_buffer = reloaded(buffer);
+  ReplayBuffer& loaded = *loaded_buffer;
   EXPECT_EQ(loaded.transitions(), buffer.transitions());
   std::mt19937_64 rng_a(9), rng_b(9);
   TransitionBatch a, b;
@@ -396,12 +405,8 @@ TEST_F(HerBuffer, PrioritiesComeBackWithALoadedBuffer) {
   ReplayBuffer buffer(dims_of(env->spec()), 1000);
   buffer.set_episode_priority(priorities_by_episode(episodes));
   for (const auto& e : episodes) buffer.store(e.episode);
-  ByteWriter w;
-  buffer.save(w);
-  ReplayBuffer loaded(dims_of(env->spec()), 1000);
-  loaded.set_episode_priority(priorities_by_episode(episodes));
-  ByteReader r(w.bytes().data(), w.bytes().size(), "buffer");
-  loaded.load(r);
+  const auto loaded_buffer = reloaded(buffer, priorities_by_episode(episodes));
+  const ReplayBuffer& loaded = *loaded_buffer;
   for (int slot = 0; slot < 3; ++slot) EXPECT_EQ(loaded.episode_priority(slot), buffer.episode_priority(slot));
   std::mt19937_64 rng_a(9), rng_b(9);
   TransitionBatch a, b;
