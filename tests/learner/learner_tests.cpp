@@ -330,6 +330,18 @@ std::unique_ptr<ReplayBuffer> reloaded(const ReplayBuffer& buffer, const Episode
   return loaded;
 }
 
+// The two buffers, drawn from with generators in the same state, give the same batch.
+void expect_same_batches(const ReplayBuffer& x, const ReplayBuffer& y, std::mt19937_64& rng_x, std::mt19937_64& rng_y,
+                         const tasks::Env& env, int n) {
+  TransitionBatch a, b;
+  x.sample(n, 0.8, rng_x, env, false, a);
+  y.sample(n, 0.8, rng_y, env, false, b);
+  EXPECT_EQ(a.observations, b.observations);
+  EXPECT_EQ(a.next_observations, b.next_observations);
+  EXPECT_EQ(a.goals, b.goals);
+  EXPECT_EQ(a.rewards, b.rewards);
+}
+
 TEST_F(HerBuffer, RoundTripsThroughSaveAndLoad) {
   ReplayBuffer buffer(dims_of(env->spec()), 1000);
   for (const auto& e : episodes) buffer.store(e.episode);
@@ -337,18 +349,11 @@ TEST_F(HerBuffer, RoundTripsThroughSaveAndLoad) {
   ReplayBuffer& loaded = *loaded_buffer;
   EXPECT_EQ(loaded.transitions(), buffer.transitions());
   std::mt19937_64 rng_a(9), rng_b(9);
-  TransitionBatch a, b;
-  buffer.sample(300, 0.8, rng_a, *env, false, a);
-  loaded.sample(300, 0.8, rng_b, *env, false, b);
-  EXPECT_EQ(a.observations, b.observations);
-  EXPECT_EQ(a.goals, b.goals);
-  EXPECT_EQ(a.rewards, b.rewards);
+  expect_same_batches(buffer, loaded, rng_a, rng_b, *env, 300);
   // Then both go on the same way after new episodes (the ring position came back too).
   buffer.store(episodes[0].episode);
   loaded.store(episodes[0].episode);
-  buffer.sample(300, 0.8, rng_a, *env, false, a);
-  loaded.sample(300, 0.8, rng_b, *env, false, b);
-  EXPECT_EQ(a.next_observations, b.next_observations);
+  expect_same_batches(buffer, loaded, rng_a, rng_b, *env, 300);
 }
 
 // Episodes 0, 1, 2 of the fixture get priorities 1, 3, 0, told apart by their achieved goals.
@@ -409,11 +414,7 @@ TEST_F(HerBuffer, PrioritiesComeBackWithALoadedBuffer) {
   const ReplayBuffer& loaded = *loaded_buffer;
   for (int slot = 0; slot < 3; ++slot) EXPECT_EQ(loaded.episode_priority(slot), buffer.episode_priority(slot));
   std::mt19937_64 rng_a(9), rng_b(9);
-  TransitionBatch a, b;
-  buffer.sample(500, 0.8, rng_a, *env, false, a);
-  loaded.sample(500, 0.8, rng_b, *env, false, b);
-  EXPECT_EQ(a.next_observations, b.next_observations);
-  EXPECT_EQ(a.goals, b.goals);
+  expect_same_batches(buffer, loaded, rng_a, rng_b, *env, 500);
 }
 
 TEST(ReplayBuffer, RefusesANegativeOrNonFinitePriority) {
