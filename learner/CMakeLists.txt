@@ -4,6 +4,7 @@ add_library(goalbench_learner
   src/serialize.cpp
   src/normalizer.cpp
   src/replay_buffer.cpp
+  src/critic_view.cpp
   src/sac.cpp
   src/trainer.cpp)
 target_include_directories(goalbench_learner PUBLIC include)

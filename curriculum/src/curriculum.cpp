@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace goalbench::curriculum {
 namespace {
@@ -106,14 +107,14 @@ bool should_switch(const Eigen::VectorXd& candidate_scores, double current_score
 
 // ---- VDIFF ----
 
-LearningProgressScorer::LearningProgressScorer(learner::Sac& agent, int fit_rate, int alp_after, learner::ValueSource values)
-    : agent_(agent), fit_rate_(fit_rate), alp_after_(alp_after), values_(values) {
-  agent_.sync_lagged(values_);
+LearningProgressScorer::LearningProgressScorer(const learner::CriticView& critics, int fit_rate, int alp_after,
+                                               learner::ValueSource values)
+    : critics_(critics), fit_rate_(fit_rate), alp_after_(alp_after), values_(values), lagged_(critics.snapshot(values)) {
   absolute_ = alp_after_ == 0;
 }
 
 Eigen::VectorXd LearningProgressScorer::learning_progress(const tasks::Observation& at, const RowMatrix& goals) const {
-  const auto [now, before] = agent_.values(repeat_observation(at, goals.rows()), goals, values_, learner::ValueSource::Lagged);
+  const auto [now, before] = critics_.values(repeat_observation(at, goals.rows()), goals, values_, lagged_);
   return (now - before).cast<double>();
 }
 
@@ -125,7 +126,7 @@ Eigen::VectorXd LearningProgressScorer::score(const tasks::Observation& at, cons
 void LearningProgressScorer::episodes_finished(std::int64_t total) {
   // Re-sync at the first cycle boundary at or past every F episodes.
   if (total - last_sync_episode_ >= fit_rate_) {
-    agent_.sync_lagged(values_);
+    lagged_ = critics_.snapshot(values_);
     last_sync_episode_ = total - (total - last_sync_episode_) % fit_rate_;
     ++syncs_;
   }
@@ -136,49 +137,40 @@ void LearningProgressScorer::save(learner::ByteWriter& out) const {
   out.put<std::int64_t>(last_sync_episode_);
   out.put<std::int64_t>(syncs_);
   out.put<std::uint8_t>(absolute_ ? 1 : 0);
+  lagged_.save(out);
 }
 
-void LearningProgressScorer::load(learner::ByteReader& in) {
+void LearningProgressScorer::load_counters(learner::ByteReader& in) {
   last_sync_episode_ = in.get<std::int64_t>();
   syncs_ = in.get<std::int64_t>();
   absolute_ = in.get<std::uint8_t>() != 0;
 }
 
+void LearningProgressScorer::load(learner::ByteReader& in) {
+  load_counters(in);
+  lagged_.load(in);
+}
+
+void LearningProgressScorer::load_version_2(learner::ByteReader& in, learner::CriticSnapshot lagged) {
+  load_counters(in);
+  lagged_ = std::move(lagged);
+}
+
 // ---- VDS ----
 
-ValueEnsemble::ValueEnsemble(const learner::Sac& agent, int members, int batch_size, double updates_per_update,
+ValueEnsemble::ValueEnsemble(const learner::CriticView& critics, int members, int batch_size, double updates_per_update,
                              std::uint64_t seed)
-    : agent_(agent), batch_size_(batch_size), updates_per_update_(updates_per_update) {
-  const learner::SacDimensions& d = agent.dimensions();
-  std::vector<int> sizes{d.observation + d.goal + d.action};
-  sizes.insert(sizes.end(), agent.options().hidden.begin(), agent.options().hidden.end());
-  sizes.push_back(1);
+    : critics_(critics), batch_size_(batch_size), updates_per_update_(updates_per_update) {
   std::mt19937_64 rng(seed);
-  for (int k = 0; k < members; ++k) {
-    q_.emplace_back(sizes, rng, agent.options().init);  // each member its own initialisation
-    q_target_.push_back(q_.back());
-    optimizers_.emplace_back(q_.back(), learner::Adam<float>::Options{agent.options().critic_learning_rate});
-    observation_normalizers_.emplace_back(d.observation);
-    goal_normalizers_.emplace_back(d.goal);
-  }
+  for (int k = 0; k < members; ++k) members_.push_back(critics.make_critic(rng));  // each its own initialisation
 }
 
 Eigen::MatrixXd ValueEnsemble::member_values(const tasks::Observation& at, const RowMatrix& goals) const {
-  const learner::SacDimensions& d = agent_.dimensions();
-  const Eigen::Index n = goals.rows();
-  const Eigen::MatrixXf obs = at.observation.cast<float>().replicate(1, n);
-  const Eigen::MatrixXf actions = agent_.mean_actions(obs, goals);
-  const float low = static_cast<float>(-1.0 / (1.0 - agent_.options().gamma));
-  Eigen::MatrixXd values(q_.size(), n);
-  Eigen::MatrixXf in(d.observation + d.goal + d.action, n);
-  learner::Mlp<float>::Cache cache;
-  for (std::size_t k = 0; k < q_.size(); ++k) {
-    observation_normalizers_[k].normalize(obs, in.topRows(d.observation));
-    goal_normalizers_[k].normalize(goals.transpose(), in.middleRows(d.observation, d.goal));
-    in.bottomRows(d.action) = actions;
-    values.row(k) = q_[k].forward(in, cache).cwiseMax(low).cwiseMin(0.0f).cast<double>();
-  }
-  return values;
+  const float low = static_cast<float>(-1.0 / (1.0 - critics_.gamma()));
+  return critics_.critic_values(repeat_observation(at, goals.rows()), goals, members_)
+      .cwiseMax(low)
+      .cwiseMin(0.0f)
+      .cast<double>();
 }
 
 Eigen::VectorXd ValueEnsemble::score(const tasks::Observation& at, const RowMatrix& goals) const {
@@ -188,31 +180,6 @@ Eigen::VectorXd ValueEnsemble::score(const tasks::Observation& at, const RowMatr
   return ((v.rowwise() - mean).array().square().colwise().sum() / static_cast<double>(v.rows())).sqrt().transpose();
 }
 
-void ValueEnsemble::train_member(int k, const learner::TransitionBatch& b) {
-  const learner::SacDimensions& d = agent_.dimensions();
-  const Eigen::Index B = b.observations.cols();
-  observation_normalizers_[k].update(b.observations.transpose().cast<double>());
-  goal_normalizers_[k].update(b.goals);
-  const double gamma = agent_.options().gamma;
-  const float low = static_cast<float>(-1.0 / (1.0 - gamma));
-  Eigen::MatrixXf in(d.observation + d.goal + d.action, B);
-  learner::Mlp<float>::Cache cache;
-  // TD target from the member's own target network at (s', pi(s', g)), the agent's mean action.
-  observation_normalizers_[k].normalize(b.next_observations, in.topRows(d.observation));
-  goal_normalizers_[k].normalize(b.goals.transpose(), in.middleRows(d.observation, d.goal));
-  in.bottomRows(d.action) = agent_.mean_actions(b.next_observations, b.goals);
-  const Eigen::RowVectorXf next = q_target_[k].forward(in, cache);
-  Eigen::RowVectorXf y(B);
-  for (Eigen::Index i = 0; i < B; ++i)
-    y[i] = std::clamp(static_cast<float>(b.rewards[i] + gamma * (1.0 - b.terminals[i]) * next[i]), low, 0.0f);
-  observation_normalizers_[k].normalize(b.observations, in.topRows(d.observation));
-  in.bottomRows(d.action) = b.actions;
-  const Eigen::RowVectorXf error = q_[k].forward(in, cache) - y;
-  q_[k].zero_gradients();
-  q_[k].backward(error / static_cast<float>(B), cache, &q_[k].gradients(), nullptr);
-  optimizers_[k].step(q_[k]);
-}
-
 void ValueEnsemble::after_updates(const learner::ReplayBuffer& buffer, std::int64_t updates, std::mt19937_64& rng,
                                   const tasks::Env& reward_env, bool terminate_on_success) {
   updates_due_ += updates_per_update_ * static_cast<double>(updates);
@@ -220,40 +187,24 @@ void ValueEnsemble::after_updates(const learner::ReplayBuffer& buffer, std::int6
   updates_due_ -= static_cast<double>(n);
   if (n == 0) return;
   for (std::int64_t u = 0; u < n; ++u)
-    for (int k = 0; k < static_cast<int>(q_.size()); ++k) {
+    for (learner::OwnedCritic& member : members_) {
       // Without HER relabelling: the goals the episodes pursued (VDS's ve_replay_strategy = none).
       buffer.sample(batch_size_, 0.0, rng, reward_env, terminate_on_success, batch_);
-      train_member(k, batch_);
+      critics_.td_step(member, batch_);
     }
-  const auto polyak = static_cast<float>(agent_.options().polyak);
-  for (std::size_t k = 0; k < q_.size(); ++k) q_[k].polyak_into(q_target_[k], polyak);
+  for (learner::OwnedCritic& member : members_) critics_.update_target(member);
 }
 
 void ValueEnsemble::save(learner::ByteWriter& out) const {
-  out.put<std::uint32_t>(static_cast<std::uint32_t>(q_.size()));
+  out.put<std::uint32_t>(static_cast<std::uint32_t>(members_.size()));
   out.put<double>(updates_due_);
-  for (std::size_t k = 0; k < q_.size(); ++k) {
-    q_[k].save(out);
-    q_target_[k].save(out);
-    optimizers_[k].save(out);
-    observation_normalizers_[k].save(out);
-    goal_normalizers_[k].save(out);
-  }
+  for (const learner::OwnedCritic& member : members_) member.save(out);
 }
 
 void ValueEnsemble::load(learner::ByteReader& in) {
-  if (in.get<std::uint32_t>() != q_.size()) in.fail("a value ensemble of another size");
+  if (in.get<std::uint32_t>() != members_.size()) in.fail("a value ensemble of another size");
   updates_due_ = in.get<double>();
-  for (std::size_t k = 0; k < q_.size(); ++k) {
-    for (learner::Mlp<float>* net : {&q_[k], &q_target_[k]}) {
-      learner::Mlp<float> loaded = learner::Mlp<float>::load(in);
-      if (loaded.sizes() != net->sizes()) in.fail("an ensemble member of other layer sizes");
-      *net = std::move(loaded);
-    }
-    optimizers_[k].load(in);
-    observation_normalizers_[k].load(in);
-    goal_normalizers_[k].load(in);
-  }
+  for (learner::OwnedCritic& member : members_) member.load(in);
 }
 
 // ---- Resampling rules ----
@@ -303,7 +254,11 @@ void CurriculumSelector::load(learner::ByteReader& in) {
   if (scorer_) scorer_->load(in);
 }
 
-std::unique_ptr<CurriculumSelector> make_selector(const CurriculumOptions& o, learner::Sac& agent,
+void CurriculumSelector::load_version_2(learner::ByteReader& in, learner::CriticSnapshot lagged) {
+  if (scorer_) scorer_->load_version_2(in, std::move(lagged));
+}
+
+std::unique_ptr<CurriculumSelector> make_selector(const CurriculumOptions& o, const learner::CriticView& critics,
                                                   const tasks::TaskSpec& spec, std::uint64_t seed) {
   validate(o, spec.max_episode_steps);
   const bool resampling = o.method.ends_with("-r");
@@ -312,20 +267,20 @@ std::unique_ptr<CurriculumSelector> make_selector(const CurriculumOptions& o, le
   std::unique_ptr<GoalScorer> scorer;
   if (o.method.starts_with("vdiff"))
     scorer = std::make_unique<LearningProgressScorer>(
-        agent, o.fit_rate, o.alp_after, o.lp_values == "online" ? learner::ValueSource::Online : learner::ValueSource::Target);
+        critics, o.fit_rate, o.alp_after, o.lp_values == "online" ? learner::ValueSource::Online : learner::ValueSource::Target);
   else if (o.method.starts_with("vds"))
-    scorer = std::make_unique<ValueEnsemble>(agent, o.ensemble, o.ensemble_batch, o.ensemble_updates_per_update, seed);
+    scorer = std::make_unique<ValueEnsemble>(critics, o.ensemble, o.ensemble_batch, o.ensemble_updates_per_update, seed);
   using Rule = CurriculumSelector::Rule;
   const Rule rule = !resampling ? Rule::Never : (scorer ? Rule::Selective : Rule::Always);
   return std::make_unique<CurriculumSelector>(std::move(scorer), rule, R, o.candidates);
 }
 
 learner::GoalSelectorFactory selector_factory() {
-  return [](const learner::TrainOptions& run, learner::Sac& agent,
+  return [](const nlohmann::json& options, std::uint64_t run_seed, const learner::CriticView& critics,
             const tasks::TaskSpec& spec) -> std::unique_ptr<learner::GoalSelector> {
-    if (run.curriculum.is_null()) return nullptr;
+    if (options.is_null()) return nullptr;
     // The ensemble's initialisation gets its own stream of the run's seed.
-    return make_selector(curriculum_options_from_json(run.curriculum), agent, spec, run.seed ^ 0x5653445f454e534bull);
+    return make_selector(curriculum_options_from_json(options), critics, spec, run_seed ^ 0x5653445f454e534bull);
   };
 }
 

@@ -40,6 +40,14 @@ inline float log_one_minus_tanh2(float u) {
   return 2.0f * (kLog2 - u - softplus);
 }
 
+// min(Q_1, Q_2) for the columns of `critic_in`.
+Eigen::VectorXf min_q(const Mlp<float>& q1, const Mlp<float>& q2, const Eigen::MatrixXf& critic_in) {
+  Mlp<float>::Cache cache;
+  const Eigen::RowVectorXf v1 = q1.forward(critic_in, cache);
+  const Eigen::RowVectorXf v2 = q2.forward(critic_in, cache);
+  return v1.cwiseMin(v2).transpose();
+}
+
 }  // namespace
 
 TransitionBatch random_transition_batch(const SacDimensions& dims, int batch_size, std::uint64_t seed) {
@@ -71,8 +79,8 @@ Sac::Sac(SacDimensions dims, SacOptions options, std::uint64_t seed)
   actor_ = Mlp<float>(layer_sizes(in, options_.hidden, 2 * dims.action), rng_, options_.init);
   q1_ = Mlp<float>(layer_sizes(in + dims.action, options_.hidden, 1), rng_, options_.init);
   q2_ = Mlp<float>(layer_sizes(in + dims.action, options_.hidden, 1), rng_, options_.init);
-  q1_target_ = q1_lagged_ = q1_;
-  q2_target_ = q2_lagged_ = q2_;
+  q1_target_ = q1_;
+  q2_target_ = q2_;
   actor_optimizer_ = Adam<float>(actor_, {options_.actor_learning_rate});
   q1_optimizer_ = Adam<float>(q1_, {options_.critic_learning_rate});
   q2_optimizer_ = Adam<float>(q2_, {options_.critic_learning_rate});
@@ -151,19 +159,7 @@ Sac::Matrix Sac::mean_actions(const Eigen::Ref<const Matrix>& observations, cons
   return mean.action;
 }
 
-Eigen::VectorXf Sac::min_q(ValueSource source, const Matrix& critic_in) const {
-  const Mlp<float>* q1 = &q1_;
-  const Mlp<float>* q2 = &q2_;
-  if (source == ValueSource::Target) q1 = &q1_target_, q2 = &q2_target_;
-  if (source == ValueSource::Lagged) q1 = &q1_lagged_, q2 = &q2_lagged_;
-  Mlp<float>::Cache cache;
-  const Eigen::RowVectorXf v1 = q1->forward(critic_in, cache);
-  const Eigen::RowVectorXf v2 = q2->forward(critic_in, cache);
-  return v1.cwiseMin(v2).transpose();
-}
-
-std::pair<Eigen::VectorXf, Eigen::VectorXf> Sac::values(const RowMatrix& observations, const RowMatrix& goals,
-                                                        ValueSource first, ValueSource second) const {
+Sac::Matrix Sac::critic_input_at_mean_action(const RowMatrix& observations, const RowMatrix& goals) const {
   if (observations.cols() != dims_.observation || goals.cols() != dims_.goal || observations.rows() != goals.rows())
     throw std::invalid_argument("value(): observations and goals do not match the agent's dimensions");
   const Matrix obs = observations.transpose().cast<float>();
@@ -174,19 +170,27 @@ std::pair<Eigen::VectorXf, Eigen::VectorXf> Sac::values(const RowMatrix& observa
   sample_policy(actor_.forward(in, cache), nullptr, mean);
   Matrix critic_in(in.rows() + dims_.action, in.cols());
   critic_in << in, mean.action;
-  Eigen::VectorXf a = min_q(first, critic_in);
-  Eigen::VectorXf b = second == first ? a : min_q(second, critic_in);
-  return {std::move(a), std::move(b)};
+  return critic_in;
 }
 
 Eigen::VectorXf Sac::value(const RowMatrix& observations, const RowMatrix& goals, ValueSource source) const {
-  return values(observations, goals, source, source).first;
+  const Matrix critic_in = critic_input_at_mean_action(observations, goals);
+  return source == ValueSource::Target ? min_q(q1_target_, q2_target_, critic_in) : min_q(q1_, q2_, critic_in);
 }
 
-void Sac::sync_lagged(ValueSource from) {
-  if (from == ValueSource::Lagged) throw std::invalid_argument("the lagged critics sync from the target or online ones");
-  q1_lagged_ = from == ValueSource::Target ? q1_target_ : q1_;
-  q2_lagged_ = from == ValueSource::Target ? q2_target_ : q2_;
+std::pair<Eigen::VectorXf, Eigen::VectorXf> Sac::values(const RowMatrix& observations, const RowMatrix& goals,
+                                                        ValueSource source, const CriticSnapshot& snapshot) const {
+  if (snapshot.q1.sizes() != q1_.sizes() || snapshot.q2.sizes() != q2_.sizes())
+    throw std::invalid_argument("values(): a snapshot of critics of other layer sizes");
+  const Matrix critic_in = critic_input_at_mean_action(observations, goals);
+  Eigen::VectorXf now = source == ValueSource::Target ? min_q(q1_target_, q2_target_, critic_in) : min_q(q1_, q2_, critic_in);
+  Eigen::VectorXf then = min_q(snapshot.q1, snapshot.q2, critic_in);
+  return {std::move(now), std::move(then)};
+}
+
+CriticSnapshot Sac::snapshot(ValueSource source) const {
+  if (source == ValueSource::Target) return {q1_target_, q2_target_};
+  return {q1_, q2_};
 }
 
 void Sac::both(const std::function<void()>& first, const std::function<void()>& second) {
@@ -374,6 +378,67 @@ void Sac::update_targets() {
   q2_.polyak_into(q2_target_, polyak);
 }
 
+// ---- Critics of a caller's own (critic_view.hpp) ----
+
+OwnedCritic Sac::make_critic(std::mt19937_64& rng) const {
+  OwnedCritic c;
+  c.q = Mlp<float>(q1_.sizes(), rng, options_.init);
+  c.q_target = c.q;
+  c.optimizer = Adam<float>(c.q, {options_.critic_learning_rate});
+  c.observation_normalizer = Normalizer(dims_.observation);
+  c.goal_normalizer = Normalizer(dims_.goal);
+  return c;
+}
+
+// Each critic reads [its normalised observation; its normalised goal; mu(s, g)], mu from the agent's normalisers.
+Eigen::MatrixXf Sac::critic_values(const RowMatrix& observations, const RowMatrix& goals,
+                                   std::span<const OwnedCritic> critics) const {
+  if (observations.cols() != dims_.observation || goals.cols() != dims_.goal || observations.rows() != goals.rows())
+    throw std::invalid_argument("critic_values(): observations and goals do not match the agent's dimensions");
+  const Eigen::Index n = goals.rows();
+  const Matrix obs = observations.transpose().cast<float>();
+  const Matrix actions = mean_actions(obs, goals);
+  Eigen::MatrixXf out(static_cast<Eigen::Index>(critics.size()), n);
+  Matrix in(dims_.observation + dims_.goal + dims_.action, n);
+  Mlp<float>::Cache cache;
+  for (std::size_t k = 0; k < critics.size(); ++k) {
+    const OwnedCritic& c = critics[k];
+    c.observation_normalizer.normalize(obs, in.topRows(dims_.observation));
+    c.goal_normalizer.normalize(goals.transpose(), in.middleRows(dims_.observation, dims_.goal));
+    in.bottomRows(dims_.action) = actions;
+    out.row(static_cast<Eigen::Index>(k)) = c.q.forward(in, cache);
+  }
+  return out;
+}
+
+// Policy evaluation of the agent's mean action: the critic step's loss with one critic, the mean
+// action for the sampled one and no entropy term; the target is always clipped.
+void Sac::td_step(OwnedCritic& c, const TransitionBatch& b) const {
+  const Eigen::Index B = b.observations.cols();
+  c.observation_normalizer.update(b.observations.transpose().cast<double>());
+  c.goal_normalizer.update(b.goals);
+  const double gamma = options_.gamma;
+  const float low = static_cast<float>(-1.0 / (1.0 - gamma));
+  Matrix in(dims_.observation + dims_.goal + dims_.action, B);
+  Mlp<float>::Cache cache;
+  // TD target from the critic's own target network at (s', mu(s', g)).
+  c.observation_normalizer.normalize(b.next_observations, in.topRows(dims_.observation));
+  c.goal_normalizer.normalize(b.goals.transpose(), in.middleRows(dims_.observation, dims_.goal));
+  in.bottomRows(dims_.action) = mean_actions(b.next_observations, b.goals);
+  const Eigen::RowVectorXf next = c.q_target.forward(in, cache);
+  Eigen::RowVectorXf y(B);
+  for (Eigen::Index i = 0; i < B; ++i)
+    y[i] = std::clamp(static_cast<float>(b.rewards[i] + gamma * (1.0 - b.terminals[i]) * next[i]), low, 0.0f);
+  c.observation_normalizer.normalize(b.observations, in.topRows(dims_.observation));
+  in.bottomRows(dims_.action) = b.actions;
+  const Eigen::RowVectorXf error = c.q.forward(in, cache) - y;
+  c.q.zero_gradients();
+  c.q.backward(error / static_cast<float>(B), cache, &c.q.gradients(), nullptr);
+  c.optimizer.step(c.q);
+}
+
+void Sac::update_target(OwnedCritic& c) const { c.q.polyak_into(c.q_target, static_cast<float>(options_.polyak)); }
+
 std::int64_t Sac::update_macs_per_sample() const {
   const std::int64_t critic = q1_.forward_macs(), actor = actor_.forward_macs();
   // Forward: the actor on s' and on s; six critic passes (two targets on s', the two critics on
@@ -407,7 +472,7 @@ void Sac::load_policy(ByteReader& in) {
 
 void Sac::save(ByteWriter& out) const {
   save_policy(out);
-  for (const Mlp<float>* q : {&q1_, &q2_, &q1_target_, &q2_target_, &q1_lagged_, &q2_lagged_}) q->save(out);
+  for (const Mlp<float>* q : {&q1_, &q2_, &q1_target_, &q2_target_}) q->save(out);
   actor_optimizer_.save(out);
   q1_optimizer_.save(out);
   q2_optimizer_.save(out);
@@ -418,9 +483,19 @@ void Sac::save(ByteWriter& out) const {
   out.put_string(rng.str());
 }
 
-void Sac::load(ByteReader& in) {
+void Sac::load(ByteReader& in) { load(in, nullptr); }
+
+CriticSnapshot Sac::load_version_2(ByteReader& in) {
+  CriticSnapshot lagged = snapshot(ValueSource::Target);  // shaped like the critics, for the size check
+  load(in, &lagged);
+  return lagged;
+}
+
+void Sac::load(ByteReader& in, CriticSnapshot* lagged) {
   load_policy(in);
-  for (Mlp<float>* q : {&q1_, &q2_, &q1_target_, &q2_target_, &q1_lagged_, &q2_lagged_}) {
+  std::vector<Mlp<float>*> critics{&q1_, &q2_, &q1_target_, &q2_target_};
+  if (lagged) critics.insert(critics.end(), {&lagged->q1, &lagged->q2});
+  for (Mlp<float>* q : critics) {
     Mlp<float> loaded = Mlp<float>::load(in);
     if (loaded.sizes() != q->sizes()) in.fail("a critic of other layer sizes");
     *q = std::move(loaded);

@@ -24,7 +24,9 @@ namespace {
 
 constexpr char kCheckpointMagic[9] = "GBCKPT01";
 constexpr char kPolicyMagic[9] = "GBPOLICY";
-constexpr std::uint32_t kCheckpointVersion = 2;  // 2: the buffer records goal switches
+// 2: the buffer records goal switches. 3: VDIFF's lagged critics move from the agent's part to the
+// goal selector's (version 2 still loads).
+constexpr std::uint32_t kCheckpointVersion = 3;
 
 std::uint64_t splitmix64(std::uint64_t x) {
   x += 0x9e3779b97f4a7c15ull;
@@ -358,7 +360,7 @@ Trainer::Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFa
   }
   sample_rng_.seed(derive_seed(o.seed, kSampleStream, 0));
   next_eval_at_ = o.eval_every;
-  if (selectors) selector_ = selectors(options_, *agent_, spec_);
+  if (selectors) selector_ = selectors(options_.curriculum, options_.seed, *agent_, spec_);
   if (resuming) return;
   const fs::path dir(dir_);
   if (fs::exists(dir / "config.json"))
@@ -566,7 +568,10 @@ void Trainer::write_checkpoint(double wall_seconds) const {
 void Trainer::load_checkpoint(const std::string& path) {
   const std::vector<unsigned char> bytes = read_checked_file(path, kCheckpointMagic);
   ByteReader in(bytes.data(), bytes.size(), path);
-  if (in.get<std::uint32_t>() != kCheckpointVersion) in.fail("an unknown checkpoint version");
+  const auto version = in.get<std::uint32_t>();
+  if (version != kCheckpointVersion && version != 2)
+    in.fail("checkpoint version " + std::to_string(version) + "; this build reads versions 2 and " +
+            std::to_string(kCheckpointVersion));
   nlohmann::json saved;
   try {
     saved = nlohmann::json::parse(in.get_string());
@@ -598,8 +603,13 @@ void Trainer::load_checkpoint(const std::string& path) {
   std::istringstream rng(in.get_string());
   rng >> sample_rng_;
   if (!rng) in.fail("an unreadable random generator state");
-  agent_->load(in);
-  if (selector_) selector_->load(in);
+  if (version == 2) {
+    CriticSnapshot lagged = agent_->load_version_2(in);
+    if (selector_) selector_->load_version_2(in, std::move(lagged));
+  } else {
+    agent_->load(in);
+    if (selector_) selector_->load(in);
+  }
   if (in.get<std::uint8_t>()) buffer_->load(in);
   if (in.remaining() != 0) in.fail(std::to_string(in.remaining()) + " unexpected trailing bytes");
 }

@@ -1,6 +1,7 @@
 // Curricula: eq. 6 sampling, the selective rule (eqs. 4-5), VDIFF's learning progress and its lag,
 // VDS's disagreement, and continuous goal sampling inside training episodes.
 #include "goalbench/curriculum/curriculum.hpp"
+#include "goalbench/learner/sac.hpp"
 #include "goalbench/learner/trainer.hpp"
 #include "goalbench/tasks/registry.hpp"
 
@@ -116,14 +117,15 @@ void train_a_little(learner::Sac& agent, int updates) {
 TEST(Vdiff, LearningProgressIsTheTargetMinusTheLaggedValue) {
   learner::Sac agent({10, 3, 4}, small_networks(), 1);
   LearningProgressScorer vdiff(agent, 10, 100, learner::ValueSource::Target);
+  const learner::CriticSnapshot at_start = agent.snapshot(learner::ValueSource::Target);
   train_a_little(agent, 30);
   tasks::Observation at;
   at.observation = Eigen::VectorXd::LinSpaced(10, -1, 1);
   const RowMatrix goals = RowMatrix::Random(64, 3);
   const Eigen::VectorXd lp = vdiff.learning_progress(at, goals);
   const RowMatrix obs = at.observation.transpose().replicate(64, 1);
-  const Eigen::VectorXd expected =
-      (agent.value(obs, goals, learner::ValueSource::Target) - agent.value(obs, goals, learner::ValueSource::Lagged)).cast<double>();
+  const auto [target, lagged] = agent.values(obs, goals, learner::ValueSource::Target, at_start);
+  const Eigen::VectorXd expected = (target - lagged).cast<double>();
   EXPECT_EQ(lp, expected);
   EXPECT_GT(lp.cwiseAbs().maxCoeff(), 1e-4) << "the target critics moved";
   // Before M episodes: max(LP, 0). (Early on the values fall, so LP < 0 and the scores are 0:
@@ -171,7 +173,7 @@ TEST(Vds, DisagreementIsThePopulationStandardDeviation) {
   // their spread are known exactly.
   const float outputs[3] = {-1.0f, -2.0f, -4.5f};
   for (int k = 0; k < 3; ++k) {
-    auto& net = vds.members()[k];
+    auto& net = vds.members()[k].q;
     for (auto& w : net.weights()) w.setZero();
     for (auto& b : net.biases()) b.setZero();
     net.biases().back()[0] = outputs[k];
@@ -184,7 +186,7 @@ TEST(Vds, DisagreementIsThePopulationStandardDeviation) {
   const double sd = std::sqrt((std::pow(-1.0 - mean, 2) + std::pow(-2.0 - mean, 2) + std::pow(-4.5 - mean, 2)) / 3);
   for (int i = 0; i < 5; ++i) EXPECT_NEAR(f[i], sd, 1e-6);
   // Values are clipped to [-1/(1-gamma), 0] before the spread: a member at +3 counts as 0.
-  vds.members()[0].biases().back()[0] = 3.0f;
+  vds.members()[0].q.biases().back()[0] = 3.0f;
   const Eigen::MatrixXd v = vds.member_values(at, goals);
   EXPECT_EQ(v(0, 0), 0.0);
   // And on trained members the score is the std of member_values, column by column.

@@ -565,7 +565,7 @@ TEST(Sac, ActionsAreInRangeAndTheMeanIsDeterministic) {
   EXPECT_EQ(first, agent.act(obs, goals, true, rng, other));
 }
 
-TEST(Sac, LaggedValueFollowsTheTargetOnlyWhenSynced) {
+TEST(Sac, ASnapshotKeepsTheCriticsItCopied) {
   const SacDimensions dims{4, 2, 2};
   SacOptions options;
   options.hidden = {16};
@@ -575,13 +575,51 @@ TEST(Sac, LaggedValueFollowsTheTargetOnlyWhenSynced) {
   Sac agent(dims, options, 3);
   const TransitionBatch batch = random_transition_batch(dims, 8, 7);
   const RowMatrix obs = RowMatrix::Random(5, 4), goals = RowMatrix::Random(5, 2);
-  const Eigen::VectorXf lagged0 = agent.value(obs, goals, ValueSource::Lagged);
+  const CriticSnapshot snapshot = agent.snapshot(ValueSource::Target);
+  const Eigen::VectorXf lagged0 = agent.values(obs, goals, ValueSource::Target, snapshot).second;
+  EXPECT_EQ(lagged0, agent.value(obs, goals, ValueSource::Target)) << "a snapshot reads as the critics it copied";
   for (int i = 0; i < 20; ++i) agent.update(batch);
   agent.update_targets();
-  EXPECT_NE(agent.value(obs, goals, ValueSource::Target), lagged0);
-  EXPECT_EQ(agent.value(obs, goals, ValueSource::Lagged), lagged0);
-  agent.sync_lagged();
-  EXPECT_EQ(agent.value(obs, goals, ValueSource::Lagged), agent.value(obs, goals, ValueSource::Target));
+  const auto [target, lagged] = agent.values(obs, goals, ValueSource::Target, snapshot);
+  EXPECT_NE(target, lagged0);
+  EXPECT_EQ(target, agent.value(obs, goals, ValueSource::Target));
+  EXPECT_EQ(lagged, lagged0);
+  const CriticSnapshot resynced = agent.snapshot(ValueSource::Target);
+  EXPECT_EQ(agent.values(obs, goals, ValueSource::Target, resynced).second, agent.value(obs, goals, ValueSource::Target));
+  const CriticSnapshot online = agent.snapshot(ValueSource::Online);
+  EXPECT_EQ(agent.values(obs, goals, ValueSource::Target, online).second, agent.value(obs, goals, ValueSource::Online));
+  // A snapshot round-trips through a checkpoint record.
+  ByteWriter w;
+  resynced.save(w);
+  CriticSnapshot loaded = online;
+  ByteReader r(w.bytes().data(), w.bytes().size(), "snapshot");
+  loaded.load(r);
+  EXPECT_EQ(r.remaining(), 0u);
+  EXPECT_EQ(agent.values(obs, goals, ValueSource::Online, loaded).second, agent.value(obs, goals, ValueSource::Target));
+}
+
+// An owned critic learns the constant return of the agent's mean action by the agent's TD step.
+TEST(Sac, AnOwnedCriticLearnsAConstantReturnByTdSteps) {
+  const SacDimensions dims{3, 2, 1};
+  SacOptions options;
+  options.hidden = {64, 64};
+  options.gamma = 0.5;
+  options.polyak = 0.0;
+  Sac agent(dims, options, 8);
+  std::mt19937_64 rng(2);
+  std::vector<OwnedCritic> critics{agent.make_critic(rng), agent.make_critic(rng)};
+  const RowMatrix obs = RowMatrix::Random(20, 3), goals = RowMatrix::Random(20, 2);
+  EXPECT_NE(agent.critic_values(obs, goals, critics).row(0), agent.critic_values(obs, goals, critics).row(1))
+      << "each critic its own initialisation";
+  for (int i = 0; i < 600; ++i) {
+    agent.td_step(critics[0], random_transition_batch(dims, 64, i));
+    agent.update_target(critics[0]);
+  }
+  const Eigen::MatrixXf v = agent.critic_values(obs, goals, critics);
+  ASSERT_EQ(v.rows(), 2);
+  EXPECT_NEAR(v.row(0).mean(), -2.0, 0.1);  // -1 / (1 - gamma)
+  EXPECT_EQ(critics[0].observation_normalizer.count(), 600 * 64) << "the critic's normalisers took in the batches";
+  EXPECT_EQ(critics[1].observation_normalizer.count(), 0);
 }
 
 TEST(Sac, CriticsLearnAConstantReturn) {

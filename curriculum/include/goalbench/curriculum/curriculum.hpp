@@ -3,9 +3,8 @@
 // ../shared/design/method.md states the method; the paper's equation numbers are cited below.
 #pragma once
 
+#include "goalbench/learner/critic_view.hpp"
 #include "goalbench/learner/goal_selector.hpp"
-#include "goalbench/learner/sac.hpp"
-#include "goalbench/learner/trainer.hpp"
 #include "goalbench/tasks/env.hpp"
 
 #include <Eigen/Core>
@@ -56,13 +55,16 @@ class GoalScorer {
   virtual void episodes_finished(std::int64_t) {}
   virtual void save(learner::ByteWriter&) const {}
   virtual void load(learner::ByteReader&) {}
+  // As learner::GoalSelector::load_version_2.
+  virtual void load_version_2(learner::ByteReader& in, learner::CriticSnapshot) { load(in); }
 };
 
-// VDIFF: LP(s, g) = V_T(s, g) - V_T'(s, g) from the agent's target critics and their lagged copy
-// (or the online critics and theirs), max(LP, 0) for the first M episodes and |LP| after (eqs. 2, 7).
+// VDIFF: LP(s, g) = V_T(s, g) - V_T'(s, g) from the agent's target critics and a lagged copy of
+// them that the scorer keeps (or the online critics and theirs), max(LP, 0) for the first M episodes
+// and |LP| after (eqs. 2, 7).
 class LearningProgressScorer final : public GoalScorer {
  public:
-  LearningProgressScorer(learner::Sac& agent, int fit_rate, int alp_after, learner::ValueSource values);
+  LearningProgressScorer(const learner::CriticView& critics, int fit_rate, int alp_after, learner::ValueSource values);
   Eigen::VectorXd score(const tasks::Observation& at, const learner::RowMatrix& goals) const override;
   // The raw LP, before clipping or the absolute value.
   Eigen::VectorXd learning_progress(const tasks::Observation& at, const learner::RowMatrix& goals) const;
@@ -71,22 +73,27 @@ class LearningProgressScorer final : public GoalScorer {
   std::int64_t syncs() const { return syncs_; }
   void save(learner::ByteWriter& out) const override;
   void load(learner::ByteReader& in) override;
+  // The counters, and the lagged critics the agent kept then.
+  void load_version_2(learner::ByteReader& in, learner::CriticSnapshot lagged) override;
 
  private:
-  learner::Sac& agent_;
+  void load_counters(learner::ByteReader& in);
+  const learner::CriticView& critics_;
   int fit_rate_, alp_after_;
   learner::ValueSource values_;
+  learner::CriticSnapshot lagged_;  // the critics as they were at the last sync
   std::int64_t last_sync_episode_ = 0, syncs_ = 0;
   bool absolute_ = false;
 };
 
 // VDS: an ensemble of K Q-functions, each with its own initialisation, target network and
-// normalisers, trained on the replay buffer without HER relabelling, bootstrapping with the agent's
-// current mean action. f = the population standard deviation of the members' Q(s, pi(s, g), g),
-// each clipped to [-1 / (1 - gamma), 0].
+// normalisers, trained by the agent's TD step on the replay buffer without HER relabelling
+// (bootstrapping with its current mean action). f = the population standard deviation of the
+// members' Q(s, pi(s, g), g), each clipped to [-1 / (1 - gamma), 0].
 class ValueEnsemble final : public GoalScorer {
  public:
-  ValueEnsemble(const learner::Sac& agent, int members, int batch_size, double updates_per_update, std::uint64_t seed);
+  ValueEnsemble(const learner::CriticView& critics, int members, int batch_size, double updates_per_update,
+                std::uint64_t seed);
   Eigen::VectorXd score(const tasks::Observation& at, const learner::RowMatrix& goals) const override;
   // Each member's clipped Q at (s, pi(s, g), g): members x goals.
   Eigen::MatrixXd member_values(const tasks::Observation& at, const learner::RowMatrix& goals) const;
@@ -94,17 +101,14 @@ class ValueEnsemble final : public GoalScorer {
                      const tasks::Env& reward_env, bool terminate_on_success) override;
   void save(learner::ByteWriter& out) const override;
   void load(learner::ByteReader& in) override;
-  // The members' networks, for tests that set them by hand.
-  std::vector<learner::Mlp<float>>& members() { return q_; }
+  // The members, for tests that set their networks by hand.
+  std::vector<learner::OwnedCritic>& members() { return members_; }
 
  private:
-  void train_member(int k, const learner::TransitionBatch& batch);
-  const learner::Sac& agent_;
+  const learner::CriticView& critics_;
   int batch_size_;
   double updates_per_update_, updates_due_ = 0;
-  std::vector<learner::Mlp<float>> q_, q_target_;
-  std::vector<learner::Adam<float>> optimizers_;
-  std::vector<learner::Normalizer> observation_normalizers_, goal_normalizers_;
+  std::vector<learner::OwnedCritic> members_;
   learner::TransitionBatch batch_;
 };
 
@@ -121,6 +125,7 @@ class CurriculumSelector final : public learner::GoalSelector {
   void episodes_finished(std::int64_t total) override;
   void save(learner::ByteWriter& out) const override;
   void load(learner::ByteReader& in) override;
+  void load_version_2(learner::ByteReader& in, learner::CriticSnapshot lagged) override;
   GoalScorer* scorer() { return scorer_.get(); }
 
  private:
@@ -130,9 +135,9 @@ class CurriculumSelector final : public learner::GoalSelector {
 };
 
 // The selector of a method for a run (the trainer's GoalSelectorFactory calls this).
-std::unique_ptr<CurriculumSelector> make_selector(const CurriculumOptions& options, learner::Sac& agent,
+std::unique_ptr<CurriculumSelector> make_selector(const CurriculumOptions& options, const learner::CriticView& critics,
                                                   const tasks::TaskSpec& spec, std::uint64_t seed);
-// A factory for learner::Trainer that reads TrainOptions::curriculum (null: none).
+// A factory for learner::Trainer that reads the options to_json writes (null: none).
 learner::GoalSelectorFactory selector_factory();
 
 }  // namespace goalbench::curriculum

@@ -2,12 +2,16 @@
 // implements it; the trainer knows only this interface).
 #pragma once
 
+#include "goalbench/learner/critic_view.hpp"
 #include "goalbench/learner/replay_buffer.hpp"
 #include "goalbench/tasks/env.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <random>
 
@@ -40,6 +44,17 @@ class GoalSelector {
   // The selector's own learned state, for checkpoints.
   virtual void save(ByteWriter& out) const { (void)out; }
   virtual void load(ByteReader& in) { (void)in; }
+  // The state a version-2 checkpoint saved, when the agent kept VDIFF's lagged critics (`lagged`,
+  // read from the agent's part): a selector that uses them keeps them, others drop them.
+  virtual void load_version_2(ByteReader& in, CriticSnapshot lagged) {
+    (void)lagged;
+    load(in);
+  }
 };
+
+// Builds the goal selector of a run: from the run's curriculum options as the selector's module
+// wrote them (TrainOptions::curriculum; null: none), the run's seed, the agent's critics and the task.
+using GoalSelectorFactory = std::function<std::unique_ptr<GoalSelector>(
+    const nlohmann::json& options, std::uint64_t run_seed, const CriticView& critics, const tasks::TaskSpec& spec)>;
 
 }  // namespace goalbench::learner

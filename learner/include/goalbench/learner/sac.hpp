@@ -2,6 +2,7 @@
 // automatic entropy tuning), on the networks of mlp.hpp in single precision.
 #pragma once
 
+#include "goalbench/learner/critic_view.hpp"
 #include "goalbench/learner/mlp.hpp"
 #include "goalbench/learner/normalizer.hpp"
 #include "goalbench/learner/replay_buffer.hpp"
@@ -54,15 +55,12 @@ struct UpdateStats {
 // termination, drawn from `seed`: the input of benchmarks, and of tests that need a batch of a shape.
 TransitionBatch random_transition_batch(const SacDimensions& dims, int batch_size, std::uint64_t seed);
 
-// Which critics a value is read from (the curriculum's narrow interface).
-enum class ValueSource { Online, Target, Lagged };
-
-class Sac {
+class Sac final : public CriticView {
  public:
   using Matrix = Eigen::MatrixXf;
 
   Sac(SacDimensions dims, SacOptions options, std::uint64_t seed);
-  ~Sac();
+  ~Sac() override;
   Sac(const Sac&) = delete;
   Sac& operator=(const Sac&) = delete;
 
@@ -98,15 +96,19 @@ class Sac {
   double actor_objective(const TransitionBatch& batch, const Matrix& noise, bool gradient);
   Mlp<float>& actor() { return actor_; }
 
-  // V(s, g) = min_i Q_i(s, mu(s, g), g), mu the mean action, from the chosen critics (no entropy term).
-  Eigen::VectorXf value(const RowMatrix& observations, const RowMatrix& goals, ValueSource source) const;
-  // Two values at once, sharing the actor's pass.
+  // The critic interface (critic_view.hpp).
+  double gamma() const override { return options_.gamma; }
+  Eigen::VectorXf value(const RowMatrix& observations, const RowMatrix& goals, ValueSource source) const override;
   std::pair<Eigen::VectorXf, Eigen::VectorXf> values(const RowMatrix& observations, const RowMatrix& goals,
-                                                     ValueSource first, ValueSource second) const;
+                                                     ValueSource source, const CriticSnapshot& snapshot) const override;
+  CriticSnapshot snapshot(ValueSource source) const override;
+  OwnedCritic make_critic(std::mt19937_64& rng) const override;
+  Eigen::MatrixXf critic_values(const RowMatrix& observations, const RowMatrix& goals,
+                                std::span<const OwnedCritic> critics) const override;
+  void td_step(OwnedCritic& critic, const TransitionBatch& batch) const override;
+  void update_target(OwnedCritic& critic) const override;
   // The mean actions mu(s, g): observations as columns (observation_dim x B), goals as rows.
   Matrix mean_actions(const Eigen::Ref<const Matrix>& observations, const RowMatrix& goals) const;
-  // The lagged critics become a copy of the target critics (or of the online ones).
-  void sync_lagged(ValueSource from = ValueSource::Target);
 
   Normalizer& observation_normalizer() { return observation_normalizer_; }
   Normalizer& goal_normalizer() { return goal_normalizer_; }
@@ -117,6 +119,9 @@ class Sac {
   void save(ByteWriter& out) const;
   // Restores a saved agent; throws (through the reader) if it was saved with other dimensions.
   void load(ByteReader& in);
+  // Restores an agent from a version-2 checkpoint, which kept VDIFF's lagged critics after the
+  // target critics (in every run): they are returned, for the goal selector to keep or drop.
+  CriticSnapshot load_version_2(ByteReader& in);
   // Only the parts needed to act: the actor and the normalisers.
   void save_policy(ByteWriter& out) const;
   void load_policy(ByteReader& in);
@@ -153,11 +158,14 @@ class Sac {
   double actor_loss(const Matrix& actor_in, const Matrix& noise, bool gradient, double* mean_log_prob);
   // Runs two independent pieces of work, in parallel when parallel_update.
   void both(const std::function<void()>& first, const std::function<void()>& second);
-  Eigen::VectorXf min_q(ValueSource source, const Matrix& critic_in) const;
+  // load(), reading the version-2 layout's lagged critics into `lagged` when given.
+  void load(ByteReader& in, CriticSnapshot* lagged);
+  // [actor input; mu(s, g)] for observations and goals as rows.
+  Matrix critic_input_at_mean_action(const RowMatrix& observations, const RowMatrix& goals) const;
 
   SacDimensions dims_;
   SacOptions options_;
-  Mlp<float> actor_, q1_, q2_, q1_target_, q2_target_, q1_lagged_, q2_lagged_;
+  Mlp<float> actor_, q1_, q2_, q1_target_, q2_target_;
   Adam<float> actor_optimizer_, q1_optimizer_, q2_optimizer_;
   double log_entropy_coef_ = 0;
   ScalarAdam entropy_optimizer_;

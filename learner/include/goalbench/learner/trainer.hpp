@@ -57,10 +57,6 @@ struct TrainOptions {
   nlohmann::json curriculum;
 };
 
-// Builds the goal selector of a run from its options (the curriculum module provides one).
-using GoalSelectorFactory =
-    std::function<std::unique_ptr<GoalSelector>(const TrainOptions&, Sac& agent, const tasks::TaskSpec& spec)>;
-
 nlohmann::json to_json(const TrainOptions& options);
 // Throws std::runtime_error naming the field for a missing or mistyped one.
 TrainOptions train_options_from_json(const nlohmann::json& json);
