@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 
 namespace goalbench::curriculum {
 namespace {
@@ -305,6 +306,43 @@ TEST_P(CurriculumResume, ContinuesExactly) {
 
 INSTANTIATE_TEST_SUITE_P(Methods, CurriculumResume, ::testing::Values("vds-r", "vdiff-r"),
                          [](const auto& info) { return info.param == "vds-r" ? std::string("vds_r") : std::string("vdiff_r"); });
+
+// data/vdiff-r-v2 is a vdiff-r run of version-2 checkpoints, written by the code in which the agent
+// kept VDIFF's lagged critics (236fc8d: goalbench train --task FetchReach-v1 --steps 200 --seed 4
+// --batch-size 32 --eval-every 100 --eval-episodes 2 --hidden 16 16 --buffer 1000 --method vdiff-r
+// --resample-every 10 --candidates 50 --fit-rate 2 --alp-after 2; F = 2 synced the lag in the last
+// cycle). It resumes with those critics handed to VDIFF and continues as a run of this build does.
+TEST(CurriculumResume, AVersion2CheckpointHandsTheAgentsLaggedCriticsToVdiff) {
+  const std::string old = fresh_dir("v2"), fresh = fresh_dir("v2_fresh");
+  fs::copy(fs::path(GOALBENCH_TEST_DATA_DIR) / "vdiff-r-v2", old, fs::copy_options::recursive);
+  learner::TrainOptions o = learner::read_run_config(old);
+  ASSERT_EQ(o.curriculum.at("method"), "vdiff-r");
+  o.steps = 300;
+  learner::Trainer(o, fresh, selector_factory()).run();
+  learner::Trainer::resume(old, 300, selector_factory())->run();
+  auto read = [](const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(read(fs::path(fresh) / "policy.bin"), read(fs::path(old) / "policy.bin"));
+  // The goal columns too (goal_score, switch_fraction, candidate_score), which read the lag.
+  auto goal_columns = [](const fs::path& metrics) {
+    std::ifstream in(metrics);
+    std::vector<std::string> rows;
+    std::string line;
+    while (std::getline(in, line)) {
+      std::vector<std::string> cells;
+      std::stringstream s(line);
+      std::string cell;
+      while (std::getline(s, cell, ',')) cells.push_back(cell);
+      if (cells.size() >= 15) rows.push_back(cells[12] + "," + cells[13] + "," + cells[14]);
+    }
+    return rows;
+  };
+  const auto rows = goal_columns(fs::path(old) / "metrics.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(goal_columns(fs::path(fresh) / "metrics.csv"), rows);
+}
 
 TEST(Options, BadValuesAreNamed) {
   CurriculumOptions o;

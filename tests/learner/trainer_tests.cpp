@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -260,6 +261,67 @@ TEST(Trainer, RefusesACorruptCheckpointAndLeavesTheRunIntact) {
   expect_refused("checksum");
   std::ofstream(checkpoint, std::ios::binary) << good.substr(0, good.size() / 3);
   expect_refused("truncated");
+}
+
+// A checkpoint of version 2, the layout in which the agent's part held VDIFF's lagged critics after
+// its target critics in every run, written here from a run of this build. A run without a goal
+// selector drops them and continues exactly (tests/curriculum reads one that the version-2 code wrote).
+TEST(Trainer, ResumesAVersion2Checkpoint) {
+  const std::string whole = fresh_dir("v2_whole"), old = fresh_dir("v2");
+  Trainer(small_run(400), whole).run();
+  Trainer(small_run(200), old).run();
+  const fs::path checkpoint = fs::path(old) / "checkpoint.bin";
+  const std::vector<unsigned char> payload = read_checked_file(checkpoint.string(), "GBCKPT01");
+  ByteReader in(payload.data(), payload.size(), checkpoint.string());
+  ASSERT_EQ(in.get<std::uint32_t>(), 3u);
+  in.get_string();  // the configuration
+  for (int i = 0; i < 4; ++i) in.get<std::int64_t>();
+  for (int i = 0; i < 2; ++i) in.get<double>();
+  const auto rows = in.get<std::uint64_t>();
+  for (std::uint64_t i = 0; i < rows; ++i) in.get<EvalRow>();
+  in.get_string();  // the batch generator
+  // The agent: its policy (save_policy), then its critics and target critics.
+  const auto dims = in.get<SacDimensions>();
+  for (int i = 0; i < 2; ++i) in.get<double>();
+  Mlp<float>::load(in);
+  Normalizer observations(dims.observation), goals(dims.goal);
+  observations.load(in);
+  goals.load(in);
+  Mlp<float> target;
+  for (int i = 0; i < 4; ++i) target = Mlp<float>::load(in);
+  const std::size_t lagged_at = payload.size() - in.remaining();
+  ByteWriter out;
+  out.put<std::uint32_t>(2);
+  out.put_bytes(payload.data() + sizeof(std::uint32_t), lagged_at - sizeof(std::uint32_t));
+  target.save(out);  // the two lagged critics
+  target.save(out);
+  out.put_bytes(payload.data() + lagged_at, payload.size() - lagged_at);
+  write_checked_file(checkpoint.string(), "GBCKPT01", out.bytes());
+  auto resumed = Trainer::resume(old, 400);
+  EXPECT_EQ(resumed->env_steps(), 200);
+  resumed->run();
+  EXPECT_EQ(without_timing(csv(fs::path(whole) / "metrics.csv")), without_timing(csv(fs::path(old) / "metrics.csv")));
+  EXPECT_EQ(read_file(fs::path(whole) / "policy.bin"), read_file(fs::path(old) / "policy.bin"));
+}
+
+TEST(Trainer, RefusesACheckpointOfAnUnknownVersionNamingTheVersions) {
+  const std::string dir = fresh_dir("version");
+  Trainer(small_run(200), dir).run();
+  const fs::path checkpoint = fs::path(dir) / "checkpoint.bin";
+  std::vector<unsigned char> payload = read_checked_file(checkpoint.string(), "GBCKPT01");
+  for (const std::uint32_t version : {1u, 4u}) {
+    std::memcpy(payload.data(), &version, sizeof version);
+    write_checked_file(checkpoint.string(), "GBCKPT01", payload);
+    try {
+      Trainer::resume(dir, 400);
+      FAIL() << "resumed from a checkpoint of version " << version;
+    } catch (const std::runtime_error& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find(checkpoint.string()), std::string::npos) << message;
+      EXPECT_NE(message.find("checkpoint version " + std::to_string(version) + ";"), std::string::npos) << message;
+      EXPECT_NE(message.find("reads versions 2 and 3"), std::string::npos) << message;
+    }
+  }
 }
 
 TEST(Trainer, ResumeRefusesAnEditedConfiguration) {
