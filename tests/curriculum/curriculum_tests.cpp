@@ -1,6 +1,7 @@
 // Curricula: eq. 6 sampling, the selective rule (eqs. 4-5), VDIFF's learning progress and its lag,
 // VDS's disagreement, and continuous goal sampling inside training episodes.
 #include "goalbench/curriculum/curriculum.hpp"
+#include "goalbench/learner/sac.hpp"
 #include "goalbench/learner/trainer.hpp"
 #include "goalbench/tasks/registry.hpp"
 
@@ -10,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 
 namespace goalbench::curriculum {
 namespace {
@@ -116,14 +118,15 @@ void train_a_little(learner::Sac& agent, int updates) {
 TEST(Vdiff, LearningProgressIsTheTargetMinusTheLaggedValue) {
   learner::Sac agent({10, 3, 4}, small_networks(), 1);
   LearningProgressScorer vdiff(agent, 10, 100, learner::ValueSource::Target);
+  const learner::CriticSnapshot at_start = agent.snapshot(learner::ValueSource::Target);
   train_a_little(agent, 30);
   tasks::Observation at;
   at.observation = Eigen::VectorXd::LinSpaced(10, -1, 1);
   const RowMatrix goals = RowMatrix::Random(64, 3);
   const Eigen::VectorXd lp = vdiff.learning_progress(at, goals);
   const RowMatrix obs = at.observation.transpose().replicate(64, 1);
-  const Eigen::VectorXd expected =
-      (agent.value(obs, goals, learner::ValueSource::Target) - agent.value(obs, goals, learner::ValueSource::Lagged)).cast<double>();
+  const auto [target, lagged] = agent.values(obs, goals, learner::ValueSource::Target, at_start);
+  const Eigen::VectorXd expected = (target - lagged).cast<double>();
   EXPECT_EQ(lp, expected);
   EXPECT_GT(lp.cwiseAbs().maxCoeff(), 1e-4) << "the target critics moved";
   // Before M episodes: max(LP, 0). (Early on the values fall, so LP < 0 and the scores are 0:
@@ -171,7 +174,7 @@ TEST(Vds, DisagreementIsThePopulationStandardDeviation) {
   // their spread are known exactly.
   const float outputs[3] = {-1.0f, -2.0f, -4.5f};
   for (int k = 0; k < 3; ++k) {
-    auto& net = vds.members()[k];
+    auto& net = vds.members()[k].q;
     for (auto& w : net.weights()) w.setZero();
     for (auto& b : net.biases()) b.setZero();
     net.biases().back()[0] = outputs[k];
@@ -184,7 +187,7 @@ TEST(Vds, DisagreementIsThePopulationStandardDeviation) {
   const double sd = std::sqrt((std::pow(-1.0 - mean, 2) + std::pow(-2.0 - mean, 2) + std::pow(-4.5 - mean, 2)) / 3);
   for (int i = 0; i < 5; ++i) EXPECT_NEAR(f[i], sd, 1e-6);
   // Values are clipped to [-1/(1-gamma), 0] before the spread: a member at +3 counts as 0.
-  vds.members()[0].biases().back()[0] = 3.0f;
+  vds.members()[0].q.biases().back()[0] = 3.0f;
   const Eigen::MatrixXd v = vds.member_values(at, goals);
   EXPECT_EQ(v(0, 0), 0.0);
   // And on trained members the score is the std of member_values, column by column.
@@ -303,6 +306,43 @@ TEST_P(CurriculumResume, ContinuesExactly) {
 
 INSTANTIATE_TEST_SUITE_P(Methods, CurriculumResume, ::testing::Values("vds-r", "vdiff-r"),
                          [](const auto& info) { return info.param == "vds-r" ? std::string("vds_r") : std::string("vdiff_r"); });
+
+// data/vdiff-r-v2 is a vdiff-r run of version-2 checkpoints, written by the code in which the agent
+// kept VDIFF's lagged critics (236fc8d: goalbench train --task FetchReach-v1 --steps 200 --seed 4
+// --batch-size 32 --eval-every 100 --eval-episodes 2 --hidden 16 16 --buffer 1000 --method vdiff-r
+// --resample-every 10 --candidates 50 --fit-rate 2 --alp-after 2; F = 2 synced the lag in the last
+// cycle). It resumes with those critics handed to VDIFF and continues as a run of this build does.
+TEST(CurriculumResume, AVersion2CheckpointHandsTheAgentsLaggedCriticsToVdiff) {
+  const std::string old = fresh_dir("v2"), fresh = fresh_dir("v2_fresh");
+  fs::copy(fs::path(GOALBENCH_TEST_DATA_DIR) / "vdiff-r-v2", old, fs::copy_options::recursive);
+  learner::TrainOptions o = learner::read_run_config(old);
+  ASSERT_EQ(o.curriculum.at("method"), "vdiff-r");
+  o.steps = 300;
+  learner::Trainer(o, fresh, selector_factory()).run();
+  learner::Trainer::resume(old, 300, selector_factory())->run();
+  auto read = [](const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(read(fs::path(fresh) / "policy.bin"), read(fs::path(old) / "policy.bin"));
+  // The goal columns too (goal_score, switch_fraction, candidate_score), which read the lag.
+  auto goal_columns = [](const fs::path& metrics) {
+    std::ifstream in(metrics);
+    std::vector<std::string> rows;
+    std::string line;
+    while (std::getline(in, line)) {
+      std::vector<std::string> cells;
+      std::stringstream s(line);
+      std::string cell;
+      while (std::getline(s, cell, ',')) cells.push_back(cell);
+      if (cells.size() >= 15) rows.push_back(cells[12] + "," + cells[13] + "," + cells[14]);
+    }
+    return rows;
+  };
+  const auto rows = goal_columns(fs::path(old) / "metrics.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(goal_columns(fs::path(fresh) / "metrics.csv"), rows);
+}
 
 TEST(Options, BadValuesAreNamed) {
   CurriculumOptions o;
