@@ -1,6 +1,8 @@
 # tasks: the Gym-like Env interface, the registry and the task families.
 add_library(goalbench_tasks
   src/env.cpp
+  src/goal_space.cpp
+  src/episode.cpp
   src/registry.cpp
   src/policies.cpp
   fetch/fetch.cpp

@@ -10,6 +10,7 @@
 #include "commands.hpp"
 
 #include "goalbench/physics/world.hpp"
+#include "goalbench/tasks/episode.hpp"
 #include "goalbench/tasks/registry.hpp"
 
 #include <nlohmann/json.hpp>
@@ -166,42 +167,53 @@ struct TaskResult {
   std::vector<BackendResult> backends;
 };
 
+// Times each step() and counts contacts after it; the first backend also records the episode.
+class ClosedLoopObserver final : public tasks::EpisodeObserver {
+ public:
+  using Clock = std::chrono::steady_clock;
+  ClosedLoopObserver(const std::vector<int>& objects, Recording* record) : objects_(objects), record_(record) {}
+  void episode_started(const tasks::Env& env, const tasks::Observation& obs) override {
+    if (!record_) return;
+    record_->achieved.push_back(obs.achieved_goal);
+    record_->objects.push_back(body_poses(env.world(), objects_));
+  }
+  void before_step(const tasks::Env&, int, const tasks::Observation&, const tasks::Vector&) override { t0_ = Clock::now(); }
+  void after_step(const tasks::Env& env, int, const tasks::Vector& action, const tasks::StepResult& r) override {
+    stepping += Clock::now() - t0_;
+    ++steps;
+    contacts += static_cast<long long>(env.world().contacts().size());
+    if (!record_) return;
+    record_->actions.push_back(action);
+    record_->achieved.push_back(r.observation.achieved_goal);
+    record_->objects.push_back(body_poses(env.world(), objects_));
+  }
+
+  Clock::duration stepping{};
+  long long steps = 0, contacts = 0;
+
+ private:
+  const std::vector<int>& objects_;
+  Recording* record_;
+  Clock::time_point t0_;
+};
+
+using Clock = std::chrono::steady_clock;
+
 // Closed loop on one backend: timing, success and contacts; the first backend also records.
 void closed_loop(tasks::Env& env, tasks::Policy& policy, const CompareOptions& o, BackendResult& result,
                  std::vector<Recording>* record) {
-  using Clock = std::chrono::steady_clock;
   Clock::duration stepping{};
   long long steps = 0, contacts = 0;
   int successes = 0;
+  const std::vector<int> objects = moving_bodies(env.world().scene());
   for (int e = 0; e < o.episodes; ++e) {
-    const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(e);
-    tasks::Observation obs = env.reset(seed);
-    policy.reset(seed);
     Recording rec;
-    const std::vector<int> objects = moving_bodies(env.world().scene());
-    if (record) {
-      rec.achieved.push_back(obs.achieved_goal);
-      rec.objects.push_back(body_poses(env.world(), objects));
-    }
-    bool success = false;
-    while (true) {
-      tasks::Vector action = policy.act(obs);
-      const auto t0 = Clock::now();
-      tasks::StepResult r = env.step(action);
-      const auto t1 = Clock::now();
-      stepping += t1 - t0;
-      ++steps;
-      contacts += static_cast<long long>(env.world().contacts().size());
-      success = r.is_success;
-      if (record) {
-        rec.actions.push_back(std::move(action));
-        rec.achieved.push_back(r.observation.achieved_goal);
-        rec.objects.push_back(body_poses(env.world(), objects));
-      }
-      obs = std::move(r.observation);
-      if (r.terminated || r.truncated) break;
-    }
-    successes += success ? 1 : 0;
+    ClosedLoopObserver observer(objects, record ? &rec : nullptr);
+    const tasks::EpisodeResult r = tasks::run_episode(env, policy, o.seed + static_cast<std::uint64_t>(e), &observer);
+    stepping += observer.stepping;
+    steps += observer.steps;
+    contacts += observer.contacts;
+    successes += r.success ? 1 : 0;
     if (record) record->push_back(std::move(rec));
   }
   const double seconds = std::chrono::duration<double>(stepping).count();
@@ -223,6 +235,29 @@ std::pair<double, double> pose_differences(const std::vector<physics::Pose>& a, 
   return {position, rotation};
 }
 
+// The distance of each state's achieved goal and moving bodies' poses to the recording's.
+class DivergenceObserver final : public tasks::EpisodeObserver {
+ public:
+  DivergenceObserver(const Recording& rec, const std::vector<int>& objects, std::vector<double>& goal,
+                     std::vector<double>& position, std::vector<double>& rotation)
+      : rec_(rec), objects_(objects), goal_(goal), position_(position), rotation_(rotation) {}
+  void episode_started(const tasks::Env& env, const tasks::Observation& obs) override { compare(env, 0, obs); }
+  void after_step(const tasks::Env& env, int t, const tasks::Vector&, const tasks::StepResult& r) override {
+    compare(env, static_cast<std::size_t>(t) + 1, r.observation);
+  }
+
+ private:
+  void compare(const tasks::Env& env, std::size_t t, const tasks::Observation& obs) {
+    goal_.push_back((obs.achieved_goal - rec_.achieved[t]).norm());
+    const auto [dp, dr] = pose_differences(body_poses(env.world(), objects_), rec_.objects[t]);
+    position_.push_back(dp);
+    rotation_.push_back(dr);
+  }
+  const Recording& rec_;
+  const std::vector<int>& objects_;
+  std::vector<double>&goal_, &position_, &rotation_;
+};
+
 // Open loop: replays the recorded actions from the same seeds and compares the achieved goals and
 // the moving bodies' poses.
 void replay(tasks::Env& env, const CompareOptions& o, const std::vector<Recording>& recordings, BackendResult& result) {
@@ -232,20 +267,9 @@ void replay(tasks::Env& env, const CompareOptions& o, const std::vector<Recordin
   std::vector<std::vector<double>> goal, position, rotation;
   for (int e = 0; e < o.episodes; ++e) {
     const Recording& rec = recordings[static_cast<std::size_t>(e)];
-    const tasks::Observation obs = env.reset(o.seed + static_cast<std::uint64_t>(e));
-    std::vector<double> g{(obs.achieved_goal - rec.achieved[0]).norm()}, p, r;
-    auto compare_objects = [&](std::size_t t) {
-      const auto [dp, dr] = pose_differences(body_poses(env.world(), objects), rec.objects[t]);
-      p.push_back(dp);
-      r.push_back(dr);
-    };
-    compare_objects(0);
-    for (std::size_t t = 0; t < rec.actions.size(); ++t) {
-      const tasks::StepResult step = env.step(rec.actions[t]);
-      g.push_back((step.observation.achieved_goal - rec.achieved[t + 1]).norm());
-      compare_objects(t + 1);
-      if (step.truncated) break;
-    }
+    std::vector<double> g, p, r;
+    DivergenceObserver observer(rec, objects, g, p, r);
+    tasks::replay_actions(env, rec.actions, o.seed + static_cast<std::uint64_t>(e), &observer);
     goal.push_back(std::move(g));
     position.push_back(std::move(p));
     rotation.push_back(std::move(r));

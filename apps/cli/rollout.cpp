@@ -2,6 +2,7 @@
 #include "commands.hpp"
 
 #include "goalbench/physics/world.hpp"
+#include "goalbench/tasks/episode.hpp"
 #include "goalbench/tasks/registry.hpp"
 
 #include <nlohmann/json.hpp>
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 #include <system_error>
 
@@ -74,10 +76,17 @@ class TraceWriter {
   bool committed_ = false;
 };
 
-struct EpisodeResult {
-  double ret = 0.0;
-  int length = 0;
-  bool success = false;
+// Each step's row of the trace.
+class TraceRows final : public tasks::EpisodeObserver {
+ public:
+  TraceRows(TraceWriter& trace, int episode) : trace_(trace), episode_(episode) {}
+  void after_step(const tasks::Env&, int t, const tasks::Vector& action, const tasks::StepResult& r) override {
+    trace_.row(episode_, t, action, r);
+  }
+
+ private:
+  TraceWriter& trace_;
+  int episode_;
 };
 
 }  // namespace
@@ -112,24 +121,15 @@ int run_rollout(const RolloutOptions& o, std::ostream& out, std::ostream& err) {
   std::unique_ptr<TraceWriter> trace;
   if (!o.trace.empty()) trace = std::make_unique<TraceWriter>(o.trace, spec);
 
-  std::vector<EpisodeResult> results;
+  std::vector<tasks::EpisodeResult> results;
   for (int e = 0; e < episodes; ++e) {
     const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(e);
-    tasks::Observation obs = env->reset(seed);
+    std::optional<TraceRows> rows;
+    if (trace) rows.emplace(*trace, e);
+    tasks::EpisodeObserver* observer = rows ? &*rows : nullptr;
     const std::vector<tasks::Vector>* actions = replay ? &table.episodes.at(e) : nullptr;
-    if (policy) policy->reset(seed);
-    EpisodeResult result;
-    for (int t = 0;; ++t) {
-      if (actions && t >= static_cast<int>(actions->size())) break;
-      const tasks::Vector action = actions ? (*actions)[t] : policy->act(obs);
-      const tasks::StepResult r = env->step(action);
-      result.ret += r.reward;
-      result.length = t + 1;
-      result.success = r.is_success;
-      if (trace) trace->row(e, t, action, r);
-      obs = r.observation;
-      if (r.terminated || r.truncated) break;
-    }
+    const tasks::EpisodeResult result =
+        actions ? tasks::replay_actions(*env, *actions, seed, observer) : tasks::run_episode(*env, *policy, seed, observer);
     if (actions && result.length < static_cast<int>(actions->size()))
       err << "goalbench: warning: episode " << e << " ended after " << result.length << " of its "
           << actions->size() << " actions in '" << o.actions << "'\n";
@@ -138,7 +138,7 @@ int run_rollout(const RolloutOptions& o, std::ostream& out, std::ostream& err) {
   if (trace) trace->commit();
 
   int successes = 0;
-  for (const EpisodeResult& r : results) successes += r.success ? 1 : 0;
+  for (const tasks::EpisodeResult& r : results) successes += r.success ? 1 : 0;
   const double rate = episodes > 0 ? static_cast<double>(successes) / episodes : 0.0;
 
   if (o.json) {
@@ -149,7 +149,7 @@ int run_rollout(const RolloutOptions& o, std::ostream& out, std::ostream& err) {
     if (replay) j["actions_file"] = o.actions;
     j["seed"] = o.seed;
     j["episodes"] = nlohmann::ordered_json::array();
-    for (const EpisodeResult& r : results)
+    for (const tasks::EpisodeResult& r : results)
       j["episodes"].push_back({{"return", r.ret}, {"length", r.length}, {"success", r.success}});
     j["success_rate"] = rate;
     out << j.dump(2) << '\n';

@@ -4,6 +4,7 @@
 #include "goalbench/learner/sac.hpp"
 #include "goalbench/learner/trainer.hpp"
 #include "goalbench/render/episode.hpp"
+#include "goalbench/tasks/episode.hpp"
 #include "goalbench/tasks/registry.hpp"
 
 #include <nlohmann/json.hpp>
@@ -119,17 +120,9 @@ int run_eval(const EvalOptions& o, std::ostream& out, std::ostream&) {
   int successes = 0;
   double total_return = 0;
   for (int e = 0; e < o.episodes; ++e) {
-    tasks::Observation obs = env->reset(o.seed + static_cast<std::uint64_t>(e));
-    policy->reset(o.seed + static_cast<std::uint64_t>(e));
-    bool success = false;
-    while (true) {
-      const tasks::StepResult r = env->step(policy->act(obs));
-      total_return += r.reward;
-      success = r.is_success;
-      obs = r.observation;
-      if (r.terminated || r.truncated) break;
-    }
-    successes += success ? 1 : 0;
+    const tasks::EpisodeResult r = tasks::run_episode(*env, *policy, o.seed + static_cast<std::uint64_t>(e));
+    total_return += r.ret;
+    successes += r.success ? 1 : 0;
   }
   const double rate = static_cast<double>(successes) / o.episodes;
   if (o.json) {

@@ -214,7 +214,7 @@ void ValueEnsemble::train_member(int k, const learner::TransitionBatch& b) {
 }
 
 void ValueEnsemble::after_updates(const learner::ReplayBuffer& buffer, std::int64_t updates, std::mt19937_64& rng,
-                                  const tasks::Env& reward_env, bool terminate_on_success) {
+                                  const tasks::GoalSpace& goal_space, bool terminate_on_success) {
   updates_due_ += updates_per_update_ * static_cast<double>(updates);
   const auto n = static_cast<std::int64_t>(std::floor(updates_due_));
   updates_due_ -= static_cast<double>(n);
@@ -222,7 +222,7 @@ void ValueEnsemble::after_updates(const learner::ReplayBuffer& buffer, std::int6
   for (std::int64_t u = 0; u < n; ++u)
     for (int k = 0; k < static_cast<int>(q_.size()); ++k) {
       // Without HER relabelling: the goals the episodes pursued (VDS's ve_replay_strategy = none).
-      buffer.sample(batch_size_, 0.0, rng, reward_env, terminate_on_success, batch_);
+      buffer.sample(batch_size_, 0.0, rng, goal_space, terminate_on_success, batch_);
       train_member(k, batch_);
     }
   const auto polyak = static_cast<float>(agent_.options().polyak);
@@ -287,8 +287,8 @@ learner::GoalDecision CurriculumSelector::choose(const tasks::Env& env, const ta
 }
 
 void CurriculumSelector::after_updates(const learner::ReplayBuffer& buffer, std::int64_t updates, std::mt19937_64& rng,
-                                       const tasks::Env& reward_env, bool terminate_on_success) {
-  if (scorer_) scorer_->after_updates(buffer, updates, rng, reward_env, terminate_on_success);
+                                       const tasks::GoalSpace& goal_space, bool terminate_on_success) {
+  if (scorer_) scorer_->after_updates(buffer, updates, rng, goal_space, terminate_on_success);
 }
 
 void CurriculumSelector::episodes_finished(std::int64_t total) {

@@ -113,7 +113,7 @@ void ReplayBuffer::store(const Episode& e) {
   if (stored_slots_ < slots_) ++stored_slots_;
 }
 
-void ReplayBuffer::sample(int batch_size, double future_p, std::mt19937_64& rng, const tasks::Env& env,
+void ReplayBuffer::sample(int batch_size, double future_p, std::mt19937_64& rng, const tasks::GoalSpace& goal_space,
                           bool terminate_on_success, TransitionBatch& out, int recent_episodes) const {
   if (transitions_ == 0) throw std::logic_error("sampling from an empty replay buffer");
   const int T = dims_.max_episode_steps;
@@ -160,7 +160,7 @@ void ReplayBuffer::sample(int batch_size, double future_p, std::mt19937_64& rng,
       for (int i = 0; i < dims_.goal; ++i) out.goals(b, i) = goals_[step * dims_.goal + i];
     }
   }
-  out.rewards = env.compute_reward(out.next_achieved_goals, out.goals);
+  out.rewards = goal_space.compute_reward(out.next_achieved_goals, out.goals);
   out.terminals = terminate_on_success ? Eigen::VectorXd((out.rewards.array() == 0.0).cast<double>())
                                        : Eigen::VectorXd::Zero(batch_size);
 }

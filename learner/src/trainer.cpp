@@ -6,6 +6,7 @@
 #include "goalbench/learner/trainer.hpp"
 
 #include "goalbench/learner/serialize.hpp"
+#include "goalbench/tasks/episode.hpp"
 #include "goalbench/tasks/registry.hpp"
 
 #include <nlohmann/json.hpp>
@@ -38,13 +39,6 @@ std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t purpose, std::uint64
 }
 constexpr std::uint64_t kResetStream = 1, kNoiseStream = 2, kAgentStream = 3, kSampleStream = 4, kGoalStream = 5;
 
-std::unique_ptr<tasks::Env> make_task_env(const TrainOptions& o) {
-  tasks::EnvOptions env_options;
-  env_options.backend = o.backend;
-  env_options.terminate_on_success = o.terminate_on_success;
-  return tasks::make_env(o.task, env_options);
-}
-
 SacDimensions dimensions_of(const tasks::TaskSpec& spec) { return {spec.observation_dim, spec.goal_dim, spec.action_dim}; }
 
 struct EpisodeOutcome {
@@ -72,62 +66,94 @@ void apply_decision(tasks::Env& env, const GoalDecision& d, const tasks::Vector&
   ++stats.goals;
 }
 
-// Plays one episode: the agent's sampled action (or its mean when `deterministic`) at each step.
-// With a selector, the goals are its choices, from the reset state and from each state reached.
-// With probability random_action_prob a step takes a uniform random action instead (the HER
-// baselines' random_eps).
-EpisodeOutcome play_episode(tasks::Env& env, const Sac& agent, std::uint64_t reset_seed, std::uint64_t noise_seed,
-                            bool deterministic, const GoalSelector* selector = nullptr, std::uint64_t goal_seed = 0,
-                            double random_action_prob = 0.0) {
-  const tasks::TaskSpec& spec = env.spec();
-  std::mt19937_64 noise(noise_seed), goal_rng(goal_seed);
-  Sac::ActingScratch scratch;
-  EpisodeOutcome r;
-  Episode& e = r.episode;
-  const int T = spec.max_episode_steps;
-  e.observations.resize(T + 1, spec.observation_dim);
-  e.achieved_goals.resize(T + 1, spec.goal_dim);
-  e.goals.resize(T, spec.goal_dim);
-  e.actions.resize(T, spec.action_dim);
-  tasks::Observation obs = env.reset(reset_seed);
-  const tasks::Vector start = obs.achieved_goal;
-  auto consult = [&](int t) {
-    const auto began = std::chrono::steady_clock::now();
-    const GoalDecision d = selector->choose(env, obs, t, goal_rng);
-    r.goals.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
-    apply_decision(env, d, start, r.goals);
-    if (d.goal) obs = env.observe();
-  };
-  if (selector) {
-    consult(0);
-  } else if (!deterministic) {
-    r.goals.distance += (env.desired_goal() - start).norm();
-    ++r.goals.goals;
-  }
-  e.observations.row(0) = obs.observation.transpose();
-  e.achieved_goals.row(0) = obs.achieved_goal.transpose();
-  int t = 0;
-  while (t < T) {
-    const Eigen::MatrixXf& a = agent.act(obs.observation.transpose(), obs.desired_goal.transpose(), deterministic, noise, scratch);
+// The agent's sampled action (its mean when `deterministic`), or with probability
+// random_action_prob a uniform random one (the HER baselines' random_eps), from its own stream.
+class ExplorationPolicy final : public tasks::Policy {
+ public:
+  ExplorationPolicy(const Sac& agent, std::uint64_t noise_seed, bool deterministic, double random_action_prob)
+      : agent_(agent), noise_(noise_seed), deterministic_(deterministic), random_action_prob_(random_action_prob) {}
+  tasks::Vector act(const tasks::Observation& obs) override {
+    const Eigen::MatrixXf& a =
+        agent_.act(obs.observation.transpose(), obs.desired_goal.transpose(), deterministic_, noise_, scratch_);
     tasks::Vector action = a.col(0).cast<double>();
-    if (random_action_prob > 0 && std::uniform_real_distribution<double>(0, 1)(noise) < random_action_prob)
-      for (Eigen::Index i = 0; i < action.size(); ++i) action[i] = std::uniform_real_distribution<double>(-1, 1)(noise);
-    e.goals.row(t) = env.desired_goal().transpose();
-    e.actions.row(t) = action.transpose();
-    const tasks::StepResult step = env.step(action);
-    obs = step.observation;
-    ++t;
-    e.observations.row(t) = obs.observation.transpose();
-    e.achieved_goals.row(t) = obs.achieved_goal.transpose();
-    r.ret += step.reward;
-    r.success = step.is_success;
-    if (step.terminated || step.truncated) break;
-    if (selector) consult(t);
+    if (random_action_prob_ > 0 && std::uniform_real_distribution<double>(0, 1)(noise_) < random_action_prob_)
+      for (Eigen::Index i = 0; i < action.size(); ++i) action[i] = std::uniform_real_distribution<double>(-1, 1)(noise_);
+    return action;
   }
-  e.observations.conservativeResize(t + 1, Eigen::NoChange);
-  e.achieved_goals.conservativeResize(t + 1, Eigen::NoChange);
-  e.goals.conservativeResize(t, Eigen::NoChange);
-  e.actions.conservativeResize(t, Eigen::NoChange);
+
+ private:
+  const Sac& agent_;
+  std::mt19937_64 noise_;
+  Sac::ActingScratch scratch_;
+  bool deterministic_;
+  double random_action_prob_;
+};
+
+// Records a training episode for the replay buffer (the goal in force at each step) and, with a
+// selector, lets it choose the goals from the reset state and from each state reached.
+class EpisodeRecorder final : public tasks::EpisodeObserver {
+ public:
+  EpisodeRecorder(const tasks::TaskSpec& spec, const GoalSelector* selector, std::uint64_t goal_seed, bool count_goal,
+                  EpisodeOutcome& out)
+      : selector_(selector), goal_rng_(goal_seed), count_goal_(count_goal), out_(out) {
+    Episode& e = out_.episode;
+    const int T = spec.max_episode_steps;
+    e.observations.resize(T + 1, spec.observation_dim);
+    e.achieved_goals.resize(T + 1, spec.goal_dim);
+    e.goals.resize(T, spec.goal_dim);
+    e.actions.resize(T, spec.action_dim);
+  }
+  void episode_started(const tasks::Env& env, const tasks::Observation& obs) override {
+    start_ = obs.achieved_goal;
+    out_.episode.observations.row(0) = obs.observation.transpose();
+    out_.episode.achieved_goals.row(0) = obs.achieved_goal.transpose();
+    if (!selector_ && count_goal_) {
+      out_.goals.distance += (env.desired_goal() - start_).norm();
+      ++out_.goals.goals;
+    }
+  }
+  bool choose_goal(tasks::Env& env, int t, const tasks::Observation& obs) override {
+    if (!selector_) return false;
+    const auto began = std::chrono::steady_clock::now();
+    const GoalDecision d = selector_->choose(env, obs, t, goal_rng_);
+    out_.goals.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+    apply_decision(env, d, start_, out_.goals);
+    return d.goal.has_value();
+  }
+  void before_step(const tasks::Env& env, int t, const tasks::Observation&, const tasks::Vector& action) override {
+    out_.episode.goals.row(t) = env.desired_goal().transpose();
+    out_.episode.actions.row(t) = action.transpose();
+  }
+  void after_step(const tasks::Env&, int t, const tasks::Vector&, const tasks::StepResult& r) override {
+    out_.episode.observations.row(t + 1) = r.observation.observation.transpose();
+    out_.episode.achieved_goals.row(t + 1) = r.observation.achieved_goal.transpose();
+  }
+  void episode_ended(const tasks::Env&, const tasks::EpisodeResult& result) override {
+    Episode& e = out_.episode;
+    const int L = result.length;
+    e.observations.conservativeResize(L + 1, Eigen::NoChange);
+    e.achieved_goals.conservativeResize(L + 1, Eigen::NoChange);
+    e.goals.conservativeResize(L, Eigen::NoChange);
+    e.actions.conservativeResize(L, Eigen::NoChange);
+    out_.ret = result.ret;
+    out_.success = result.success;
+  }
+
+ private:
+  const GoalSelector* selector_;
+  std::mt19937_64 goal_rng_;
+  bool count_goal_;
+  EpisodeOutcome& out_;
+  tasks::Vector start_;
+};
+
+// A training episode: exploration, goals from the selector (if any), recorded for the buffer.
+EpisodeOutcome play_training_episode(tasks::Env& env, const Sac& agent, std::uint64_t reset_seed, std::uint64_t noise_seed,
+                                     const GoalSelector* selector, std::uint64_t goal_seed, double random_action_prob) {
+  EpisodeOutcome r;
+  ExplorationPolicy policy(agent, noise_seed, false, random_action_prob);
+  EpisodeRecorder recorder(env.spec(), selector, goal_seed, true, r);
+  tasks::run_episode(env, policy, reset_seed, &recorder, env.spec().max_episode_steps);
   return r;
 }
 
@@ -318,10 +344,18 @@ struct Trainer::Collected {
   std::vector<EpisodeOutcome> outcomes;
 };
 
-Trainer::Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFactory& selectors)
-    : Trainer(std::move(options), std::move(out_dir), selectors, false) {}
+EnvFactory env_factory(const TrainOptions& options) {
+  tasks::EnvOptions env_options;
+  env_options.backend = options.backend;
+  env_options.terminate_on_success = options.terminate_on_success;
+  return [task = options.task, env_options] { return tasks::make_env(task, env_options); };
+}
 
-Trainer::Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFactory& selectors, bool resuming)
+Trainer::Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFactory& selectors, const EnvFactory& make_env)
+    : Trainer(std::move(options), std::move(out_dir), selectors, make_env, false) {}
+
+Trainer::Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFactory& selectors, const EnvFactory& make_env,
+                 bool resuming)
     : options_(std::move(options)), dir_(std::move(out_dir)) {
   const TrainOptions& o = options_;
   if (o.steps <= 0) throw std::invalid_argument("--steps must be positive");
@@ -337,8 +371,14 @@ Trainer::Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFa
   if (o.replay_priority != "uniform" && o.replay_priority != "energy")
     throw std::invalid_argument("--replay-priority '" + o.replay_priority + "' is not one of uniform, energy");
   if (!(o.energy_clip > 0) || !std::isfinite(o.energy_clip)) throw std::invalid_argument("--energy-clip must be positive");
-  for (int i = 0; i < o.envs; ++i) envs_.push_back(make_task_env(o));
-  reward_env_ = make_task_env(o);
+  const EnvFactory make = make_env ? make_env : env_factory(o);
+  for (int i = 0; i < o.envs; ++i) {
+    envs_.push_back(make());
+    if (!envs_.back()) throw std::invalid_argument("the environment factory returned no environment");
+    if (envs_.back()->spec().id != o.task)
+      throw std::invalid_argument("the environment factory made " + envs_.back()->spec().id + ", but the run's task is " +
+                                  o.task);
+  }
   spec_ = envs_.front()->spec();
   terminate_on_success_ = envs_.front()->terminate_on_success();
   if (!o.gamma_set) options_.sac.gamma = 1.0 - 1.0 / spec_.max_episode_steps;
@@ -352,7 +392,7 @@ Trainer::Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFa
     if (spec_.goal_dim < 3)
       throw std::invalid_argument("--replay-priority energy needs a goal whose first three coordinates are a position; " +
                                   spec_.id + "'s goal has " + std::to_string(spec_.goal_dim));
-    const double dt = reward_env_->world().scene().timestep * spec_.substeps;
+    const double dt = spec_.control_dt;
     buffer_->set_episode_priority(
         [dt, clip = o.energy_clip](Eigen::Ref<const RowMatrix> ag) { return trajectory_energy(ag, dt, clip); });
   }
@@ -373,10 +413,10 @@ Trainer::Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFa
 Trainer::~Trainer() = default;
 
 std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, std::optional<std::int64_t> steps,
-                                         const GoalSelectorFactory& selectors) {
+                                         const GoalSelectorFactory& selectors, const EnvFactory& make_env) {
   TrainOptions o = read_run_config(run_dir);
   if (steps) o.steps = *steps;
-  std::unique_ptr<Trainer> t(new Trainer(o, run_dir, selectors, true));
+  std::unique_ptr<Trainer> t(new Trainer(o, run_dir, selectors, make_env, true));
   const fs::path dir(run_dir);
   const std::string checkpoint = (dir / "checkpoint.bin").string();
   const std::string metrics = (dir / "metrics.csv").string();
@@ -405,19 +445,22 @@ void Trainer::collect_cycle(Collected& out) {
   const std::int64_t first = episodes_;
   parallel_for(K, K, [&](int k) {
     const auto e = static_cast<std::uint64_t>(first + k);
-    out.outcomes[k] = play_episode(*envs_[k], *agent_, derive_seed(options_.seed, kResetStream, e),
-                                   derive_seed(options_.seed, kNoiseStream, e), false, selector_.get(),
-                                   derive_seed(options_.seed, kGoalStream, e), options_.random_action_prob);
+    out.outcomes[k] = play_training_episode(*envs_[k], *agent_, derive_seed(options_.seed, kResetStream, e),
+                                            derive_seed(options_.seed, kNoiseStream, e), selector_.get(),
+                                            derive_seed(options_.seed, kGoalStream, e), options_.random_action_prob);
   });
 }
 
 EvalRow Trainer::evaluate() {
   const int M = options_.eval_episodes;
-  std::vector<EpisodeOutcome> results(M);
+  std::vector<tasks::EpisodeResult> results(M);
   const int K = static_cast<int>(envs_.size());
   parallel_for(K, K, [&](int k) {
-    for (int i = k; i < M; i += K)
-      results[i] = play_episode(*envs_[k], *agent_, options_.eval_seed + static_cast<std::uint64_t>(i), 0, true);
+    for (int i = k; i < M; i += K) {
+      ExplorationPolicy policy(*agent_, 0, true, 0.0);
+      results[i] = tasks::run_episode(*envs_[k], policy, options_.eval_seed + static_cast<std::uint64_t>(i), nullptr,
+                                      envs_[k]->spec().max_episode_steps);
+    }
   });
   EvalRow row;
   for (const auto& r : results) {
@@ -472,7 +515,7 @@ void Trainer::run(std::ostream* progress, bool live) {
     if (selector_) selector_->episodes_finished(episodes_);
     env_steps_ += cycle_steps;
     // Normaliser statistics from relabelled samples of the new episodes (as the HER baselines do).
-    buffer_->sample(static_cast<int>(cycle_steps), future_p, sample_rng_, *reward_env_, terminate_on_success_, batch_,
+    buffer_->sample(static_cast<int>(cycle_steps), future_p, sample_rng_, goal_space(), terminate_on_success_, batch_,
                     static_cast<int>(collected.outcomes.size()));
     agent_->observation_normalizer().update(batch_.observations.transpose().cast<double>());
     agent_->goal_normalizer().update(batch_.goals);
@@ -482,7 +525,7 @@ void Trainer::run(std::ostream* progress, bool live) {
     updates_due_ -= static_cast<double>(n);
     if (buffer_->transitions() >= options_.batch_size && n > 0) {
       for (std::int64_t u = 0; u < n; ++u) {
-        buffer_->sample(options_.batch_size, future_p, sample_rng_, *reward_env_, terminate_on_success_, batch_);
+        buffer_->sample(options_.batch_size, future_p, sample_rng_, goal_space(), terminate_on_success_, batch_);
         const UpdateStats s = agent_->update(batch_);
         loss_critic_ += s.critic_loss;
         loss_actor_ += s.actor_loss;
@@ -492,7 +535,7 @@ void Trainer::run(std::ostream* progress, bool live) {
       }
       updates_ += n;
       if (options_.target_update_every == 0) agent_->update_targets();
-      if (selector_) selector_->after_updates(*buffer_, n, sample_rng_, *reward_env_, terminate_on_success_);
+      if (selector_) selector_->after_updates(*buffer_, n, sample_rng_, goal_space(), terminate_on_success_);
     }
     show(false);
 

@@ -83,7 +83,7 @@ std::unique_ptr<FrameSink> open_frame_sink(const std::string& out, int width, in
 }
 
 double default_frame_rate(const tasks::Env& env) {
-  const double dt = env.world().scene().timestep * env.spec().substeps;
+  const double dt = env.spec().control_dt;
   return dt > 0 ? 1.0 / dt : kFallbackFrameRate;
 }
 
@@ -101,32 +101,41 @@ std::vector<EpisodeSummary> render_episodes(tasks::Env& env, tasks::Policy& poli
   std::optional<physics::Camera> camera;
   if (!options.camera.empty() && options.camera != "auto")
     camera = options.camera_overrides.apply(camera_by_name(env.world(), options.camera, aspect));
-  std::vector<EpisodeSummary> summaries;
-  Image frame;
-  for (int e = 0; e < options.episodes; ++e) {
-    const std::uint64_t seed = options.seed + static_cast<std::uint64_t>(e);
-    tasks::Observation observation = env.reset(seed);
-    policy.reset(seed);
-    // "auto" and scenes without cameras frame what is there at the start of each episode.
-    const physics::Camera view =
-        camera ? *camera : options.camera_overrides.apply(camera_by_name(env.world(), options.camera, aspect));
-    auto emit = [&](int step, double reward, bool success, bool stepped) {
-      render_env_frame(renderer, env, view, frame);
-      if (options.overlay) draw_caption(frame, caption(env, e, options.episodes, step, reward, success, stepped));
-      sink.write(frame);
-    };
-    emit(0, 0.0, false, false);
-    EpisodeSummary summary;
-    while (true) {
-      const tasks::StepResult r = env.step(policy.act(observation));
-      summary.ret += r.reward;
-      ++summary.length;
-      summary.success = r.is_success;
-      emit(summary.length, r.reward, r.is_success, true);
-      observation = r.observation;
-      if (r.terminated || r.truncated) break;
+  // One frame after the reset and one after each step.
+  class Frames final : public tasks::EpisodeObserver {
+   public:
+    Frames(Renderer& renderer, const EpisodeRenderOptions& options, const std::optional<physics::Camera>& camera,
+           double aspect, FrameSink& sink, int episode)
+        : renderer_(renderer), options_(options), camera_(camera), aspect_(aspect), sink_(sink), episode_(episode) {}
+    void episode_started(const tasks::Env& env, const tasks::Observation&) override {
+      // "auto" and scenes without cameras frame what is there at the start of each episode.
+      view_ = camera_ ? *camera_ : options_.camera_overrides.apply(camera_by_name(env.world(), options_.camera, aspect_));
+      emit(env, 0, 0.0, false, false);
     }
-    summaries.push_back(summary);
+    void after_step(const tasks::Env& env, int t, const tasks::Vector&, const tasks::StepResult& r) override {
+      emit(env, t + 1, r.reward, r.is_success, true);
+    }
+
+   private:
+    void emit(const tasks::Env& env, int step, double reward, bool success, bool stepped) {
+      render_env_frame(renderer_, env, view_, frame_);
+      if (options_.overlay)
+        draw_caption(frame_, caption(env, episode_, options_.episodes, step, reward, success, stepped));
+      sink_.write(frame_);
+    }
+    Renderer& renderer_;
+    const EpisodeRenderOptions& options_;
+    const std::optional<physics::Camera>& camera_;
+    double aspect_;
+    FrameSink& sink_;
+    int episode_;
+    physics::Camera view_;
+    Image frame_;
+  };
+  std::vector<EpisodeSummary> summaries;
+  for (int e = 0; e < options.episodes; ++e) {
+    Frames frames(renderer, options, camera, aspect, sink, e);
+    summaries.push_back(tasks::run_episode(env, policy, options.seed + static_cast<std::uint64_t>(e), &frames));
   }
   return summaries;
 }

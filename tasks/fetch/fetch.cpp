@@ -109,7 +109,9 @@ void add_cameras(physics::Scene& scene, const FetchConfig& config, const Vec3& t
                    physics::Camera{"top", table_top, 1.6 * reach, 0.0, -90.0}};
 }
 
-TaskSpec make_spec(const FetchConfig& c) {
+}  // namespace
+
+TaskSpec task_spec(const FetchConfig& c) {
   TaskSpec s;
   s.id = c.id;
   s.observation_dim = c.has_object ? 25 : 10;
@@ -117,16 +119,17 @@ TaskSpec make_spec(const FetchConfig& c) {
   s.action_dim = 4;
   s.max_episode_steps = kEpisodeSteps;
   s.substeps = kSubsteps;
+  s.control_dt = kControlDt;
   s.distance_threshold = kThreshold;
   s.terminate_on_success = false;
   s.details = c.details;
   return s;
 }
 
-}  // namespace
+GoalSpace goal_space(const FetchConfig& c) { return GoalSpace(c.id, 3, kThreshold); }
 
 FetchEnv::FetchEnv(const FetchConfig& config, const EnvOptions& options)
-    : Env(make_spec(config), options), config_(config) {
+    : Env(task_spec(config), fetch::goal_space(config), options), config_(config) {
   const physics::Scene scene = build_scene();
   build_world(scene);
   settle_initial_state();

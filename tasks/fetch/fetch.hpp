@@ -27,6 +27,10 @@ FetchConfig push_config();
 FetchConfig slide_config();
 FetchConfig pick_and_place_config();
 
+// The task's spec and goals, without a world.
+TaskSpec task_spec(const FetchConfig& config);
+GoalSpace goal_space(const FetchConfig& config);  // Euclidean, 5 cm
+
 class FetchEnv final : public Env {
  public:
   FetchEnv(const FetchConfig& config, const EnvOptions& options);

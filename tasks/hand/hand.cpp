@@ -84,6 +84,7 @@ TaskSpec hand_spec(std::string id, std::string details, int observation_dim, int
   s.action_dim = HandEnv::kActuators;
   s.max_episode_steps = steps;
   s.substeps = kSubsteps;
+  s.control_dt = kTimestep * kSubsteps;
   s.distance_threshold = threshold;
   s.details = std::move(details);
   return s;
@@ -93,8 +94,24 @@ TaskSpec hand_spec(std::string id, std::string details, int observation_dim, int
 
 // --- The hand ----------------------------------------------------------------------------------
 
-HandEnv::HandEnv(TaskSpec spec, const EnvOptions& options, Control control)
-    : Env(std::move(spec), options), control_(control) {}
+TaskSpec hand_reach_spec() {
+  return hand_spec("HandReach-v0",
+                   "Shadow hand: bring the thumb and one finger together above the palm, the other tips "
+                   "held (gym HandReach-v0; 15-D goal, threshold on the whole norm)",
+                   63, 15, 50, 0.01);
+}
+GoalSpace hand_reach_goal_space() { return GoalSpace("HandReach-v0", 15, 0.01); }
+
+TaskSpec task_spec(const ManipulateConfig& config) { return hand_spec(config.id, config.details, 61, 7, 100, 1.0); }
+GoalSpace goal_space(const ManipulateConfig& config) {
+  return GoalSpace(config.id, 7, 1.0, [goal = config.goal](const GoalBatch& achieved, const GoalBatch& desired) {
+    const GoalDistances d = goal_distances(achieved, desired, goal);
+    return Vector((d.position / goal.distance_threshold).cwiseMax(d.rotation / goal.rotation_threshold));
+  });
+}
+
+HandEnv::HandEnv(TaskSpec spec, GoalSpace goals, const EnvOptions& options, Control control)
+    : Env(std::move(spec), std::move(goals), options), control_(control) {}
 
 physics::Scene HandEnv::hand_scene(double floor_z) const {
   physics::Scene scene;
@@ -230,11 +247,7 @@ Vector HandEnv::hand_observation() const {
 // --- HandReach-v0 --------------------------------------------------------------------------------
 
 HandReachEnv::HandReachEnv(const EnvOptions& options, Control control)
-    : HandEnv(hand_spec("HandReach-v0",
-                        "Shadow hand: bring the thumb and one finger together above the palm, the other tips "
-                        "held (gym HandReach-v0; 15-D goal, threshold on the whole norm)",
-                        63, 15, 50, 0.01),
-              options, control) {
+    : HandEnv(hand_reach_spec(), hand_reach_goal_space(), options, control) {
   build_world(hand_scene(0.0));
   bind_hand();
   // The reference sets its initial pose once and computes kinematics only: no settling steps.
@@ -343,7 +356,7 @@ Quat to_quat(const Eigen::Vector4d& q) { return Quat(q[0], q[1], q[2], q[3]); }
 }  // namespace
 
 HandManipulateEnv::HandManipulateEnv(const ManipulateConfig& config, const EnvOptions& options)
-    : HandEnv(hand_spec(config.id, config.details, 61, 7, 100, 1.0), options, config.control), config_(config) {
+    : HandEnv(task_spec(config), hand::goal_space(config), options, config.control), config_(config) {
   build_world(build_scene());
   bind_hand();
   object_ = world().scene().body_index("object");
@@ -455,12 +468,6 @@ Vector HandManipulateEnv::sample_goal(Rng& rng) const {
   Vector7 object;
   object << start_position_, object_quat_;
   return sample_manipulate_goal(config_.goal, object, rng);
-}
-
-Vector HandManipulateEnv::goal_distance(const GoalBatch& achieved, const GoalBatch& desired) const {
-  check_goal_batches(achieved, desired);
-  const GoalDistances d = goal_distances(achieved, desired, config_.goal);
-  return (d.position / config_.goal.distance_threshold).cwiseMax(d.rotation / config_.goal.rotation_threshold);
 }
 
 Vector HandManipulateEnv::achieved_goal() const {

@@ -39,7 +39,7 @@ class HandEnv : public Env {
   Eigen::Matrix<double, kActuators, 1> controls() const;
 
  protected:
-  HandEnv(TaskSpec spec, const EnvOptions& options, Control control);
+  HandEnv(TaskSpec spec, GoalSpace goals, const EnvOptions& options, Control control);
   // The scene: the hand at the reference mount, its servos and tendons, a floor at `floor_z`.
   physics::Scene hand_scene(double floor_z) const;
   // Records the indices of the built world; call once after build_world().
@@ -57,6 +57,10 @@ class HandEnv : public Env {
   std::array<int, kTips> tip_links_{};
   int palm_link_ = 0;
 };
+
+// HandReach-v0's spec and goals, without a world: Euclidean over the 15-D goal, 1 cm.
+TaskSpec hand_reach_spec();
+GoalSpace hand_reach_goal_space();
 
 class HandReachEnv final : public HandEnv {
  public:
@@ -94,14 +98,16 @@ std::vector<ManipulateConfig> manipulate_configs();
 
 // The goal is the object's pose, 7-D: position, then quaternion (w, x, y, z). Success needs the
 // position within distance_threshold (unless ignored) and the rotation within rotation_threshold,
-// so goal_distance is the larger of the two distances, each over its threshold, and the spec's
-// distance_threshold is 1: success is exactly distance < 1.
+// so the goal space's distance is the larger of the two distances, each over its threshold, and
+// the spec's distance_threshold is 1: success is exactly distance < 1.
+TaskSpec task_spec(const ManipulateConfig& config);
+GoalSpace goal_space(const ManipulateConfig& config);
+
 class HandManipulateEnv final : public HandEnv {
  public:
   HandManipulateEnv(const ManipulateConfig& config, const EnvOptions& options);
 
   Vector sample_goal(Rng& rng) const override;
-  Vector goal_distance(const GoalBatch& achieved, const GoalBatch& desired) const override;
   std::vector<GoalMarker> goal_markers() const override;
   const ManipulateConfig& config() const { return config_; }
   // The object's quaternion (w, x, y, z), continuous in time as MuJoCo's free joint keeps it: after

@@ -172,9 +172,7 @@ physics::Scene maze_scene(const MazeLayout& layout) {
   return scene;
 }
 
-namespace {
-
-TaskSpec make_spec(const MazeLayout& layout) {
+TaskSpec task_spec(const MazeLayout& layout) {
   TaskSpec s;
   s.id = layout.id;
   s.observation_dim = 2;
@@ -188,10 +186,10 @@ TaskSpec make_spec(const MazeLayout& layout) {
   return s;
 }
 
-}  // namespace
+GoalSpace goal_space(const MazeLayout& layout) { return GoalSpace(layout.id, 2, kThreshold); }
 
 MazeEnv::MazeEnv(const MazeLayout& layout, const EnvOptions& options)
-    : Env(make_spec(layout), options), layout_(layout), free_cells_(layout.free_cells()) {
+    : Env(task_spec(layout), maze::goal_space(layout), options), layout_(layout), free_cells_(layout.free_cells()) {
   const physics::Scene scene = maze_scene(layout_);
   build_world(scene);  // the walls, for drawing and for the backends; they never move
   walls_ = std::make_unique<physics::CollisionWorld>(scene);

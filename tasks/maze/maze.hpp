@@ -43,6 +43,10 @@ const MazeLayout* find_maze(const std::string& id);
 // slabs that fill everything outside [-1, 1]^2 (the reference's clipped lookup makes it wall).
 physics::Scene maze_scene(const MazeLayout& layout);
 
+// The task's spec and goals, without a world: Euclidean, 0.1; control_dt 0 (kinematic steps).
+TaskSpec task_spec(const MazeLayout& layout);
+GoalSpace goal_space(const MazeLayout& layout);
+
 class MazeEnv final : public Env {
  public:
   MazeEnv(const MazeLayout& layout, const EnvOptions& options);

@@ -65,7 +65,9 @@ Vec3 euler_from_quaternion(const Quat& q) {
   return Vec3(roll, pitch, yaw);
 }
 
-TaskSpec make_spec(const PandaConfig& c) {
+}  // namespace
+
+TaskSpec task_spec(const PandaConfig& c) {
   TaskSpec s;
   s.id = c.id;
   const int robot = c.block_gripper ? 6 : 7;
@@ -83,13 +85,25 @@ TaskSpec make_spec(const PandaConfig& c) {
   s.action_dim = c.block_gripper ? 3 : 4;
   s.max_episode_steps = c.episode_steps;
   s.substeps = kSubsteps;
+  s.control_dt = kTimestep * kSubsteps;
   s.distance_threshold = c.threshold;
   s.terminate_on_success = true;  // -v3: terminated = is_success
   s.details = c.details;
   return s;
 }
 
-}  // namespace
+GoalSpace goal_space(const PandaConfig& c) {
+  const TaskSpec spec = task_spec(c);
+  if (c.task != PandaTask::Flip) return GoalSpace(spec.id, spec.goal_dim, spec.distance_threshold);
+  return GoalSpace(spec.id, spec.goal_dim, spec.distance_threshold, [](const GoalBatch& achieved, const GoalBatch& desired) {
+    Vector d(achieved.rows());
+    for (Eigen::Index i = 0; i < achieved.rows(); ++i) {
+      const double dot = achieved.row(i).normalized().dot(desired.row(i).normalized());
+      d[i] = 1.0 - dot * dot;
+    }
+    return d;
+  });
+}
 
 PandaConfig reach_config() {
   return {"PandaReach-v3", "Panda arm, gripper blocked: move the end effector to a goal in the air (panda-gym PandaReach-v3)",
@@ -122,7 +136,8 @@ std::vector<PandaConfig> all_configs() {
   return {reach_config(), push_config(), slide_config(), pick_and_place_config(), flip_config(), stack_config()};
 }
 
-PandaEnv::PandaEnv(const PandaConfig& config, const EnvOptions& options) : Env(make_spec(config), options), config_(config) {
+PandaEnv::PandaEnv(const PandaConfig& config, const EnvOptions& options)
+    : Env(task_spec(config), panda::goal_space(config), options), config_(config) {
   const physics::Scene scene = build_scene();
   const physics::Articulation& robot = scene.articulations[0];
   ee_link_ = robot.require_link("panda_grasptarget");
@@ -332,16 +347,6 @@ Vector PandaEnv::sample_goal(Rng& rng) const {
   return g;
 }
 
-Vector PandaEnv::goal_distance(const GoalBatch& achieved, const GoalBatch& desired) const {
-  if (config_.task != PandaTask::Flip) return Env::goal_distance(achieved, desired);
-  check_goal_batches(achieved, desired);
-  Vector d(achieved.rows());
-  for (Eigen::Index i = 0; i < achieved.rows(); ++i) {
-    const double dot = achieved.row(i).normalized().dot(desired.row(i).normalized());
-    d[i] = 1.0 - dot * dot;
-  }
-  return d;
-}
 
 void PandaEnv::apply_action(const Vector& action) {
   Vec3 target = ee_position() + kActionScale * action.head<3>();

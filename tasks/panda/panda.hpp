@@ -29,6 +29,11 @@ PandaConfig flip_config();
 PandaConfig stack_config();
 std::vector<PandaConfig> all_configs();
 
+// The task's spec and goals, without a world. Flip: 1 - <q_a, q_g>^2 per row (rows normalised
+// first), sign-invariant; the others Euclidean.
+TaskSpec task_spec(const PandaConfig& config);
+GoalSpace goal_space(const PandaConfig& config);
+
 // The arm: 7 revolute joints and two fingers; servos in that order.
 constexpr int kArmJoints = 7;
 
@@ -37,8 +42,6 @@ class PandaEnv final : public Env {
   PandaEnv(const PandaConfig& config, const EnvOptions& options);
 
   Vector sample_goal(Rng& rng) const override;
-  // Flip: 1 - <q_a, q_g>^2 per row (rows normalised first), sign-invariant. Others: Euclidean.
-  Vector goal_distance(const GoalBatch& achieved, const GoalBatch& desired) const override;
   // Reach: a sphere of 2 cm; Push, PickAndPlace: a ghost cube; Slide: a ghost puck; Flip: a ghost
   // cube in the goal orientation, drawn where the cube is; Stack: two ghost cubes.
   std::vector<GoalMarker> goal_markers() const override;

@@ -6,10 +6,16 @@
 
 namespace goalbench::tasks {
 
-Env::Env(TaskSpec spec, const EnvOptions& options)
+Env::Env(TaskSpec spec, GoalSpace goals, const EnvOptions& options)
     : spec_(std::move(spec)),
+      goals_(std::move(goals)),
       options_(options),
-      terminate_on_success_(options.terminate_on_success.value_or(spec_.terminate_on_success)) {}
+      terminate_on_success_(options.terminate_on_success.value_or(spec_.terminate_on_success)) {
+  if (goals_.task_id() != spec_.id || goals_.dim() != spec_.goal_dim ||
+      goals_.distance_threshold() != spec_.distance_threshold)
+    throw std::logic_error(spec_.id + ": the goal space (" + goals_.task_id() + ", " + std::to_string(goals_.dim()) +
+                           "-D) is not the task's");
+}
 
 void Env::build_world(const physics::Scene& scene) { world_ = physics::make_world(scene, options_.backend); }
 
@@ -35,32 +41,11 @@ StepResult Env::step(const Vector& action) {
   ++elapsed_;
   StepResult r;
   r.observation = observe();
-  const double d = goal_distance(r.observation.achieved_goal.transpose(), goal_.transpose())[0];
-  r.is_success = d < spec_.distance_threshold;
+  r.is_success = goals_.reaches(r.observation.achieved_goal, goal_);
   r.reward = r.is_success ? 0.0 : -1.0;
   r.terminated = terminate_on_success_ && r.is_success;
   r.truncated = elapsed_ >= spec_.max_episode_steps;
   return r;
-}
-
-void Env::check_goal_batches(const GoalBatch& achieved, const GoalBatch& desired) const {
-  if (achieved.rows() != desired.rows() || achieved.cols() != spec_.goal_dim || desired.cols() != spec_.goal_dim)
-    throw std::invalid_argument(spec_.id + ": goal batches must both be N x " + std::to_string(spec_.goal_dim) +
-                                " (got " + std::to_string(achieved.rows()) + "x" + std::to_string(achieved.cols()) +
-                                " and " + std::to_string(desired.rows()) + "x" + std::to_string(desired.cols()) + ")");
-}
-
-Vector Env::goal_distance(const GoalBatch& achieved, const GoalBatch& desired) const {
-  check_goal_batches(achieved, desired);
-  return (achieved - desired).rowwise().norm();
-}
-
-Vector Env::compute_reward(const GoalBatch& achieved, const GoalBatch& desired) const {
-  return (goal_distance(achieved, desired).array() < spec_.distance_threshold).cast<double>() - 1.0;
-}
-
-Vector Env::is_success(const GoalBatch& achieved, const GoalBatch& desired) const {
-  return (goal_distance(achieved, desired).array() < spec_.distance_threshold).cast<double>();
 }
 
 void Env::set_goal(const Vector& goal) {

@@ -14,21 +14,31 @@
 namespace goalbench::tasks {
 namespace {
 
-using Factory = std::function<std::unique_ptr<Env>(const EnvOptions&)>;
+// A registered task: its spec and goals (no world needed) and its environment.
+struct Entry {
+  TaskSpec spec;
+  GoalSpace goals;
+  std::function<std::unique_ptr<Env>(const EnvOptions&)> make;
+};
 
-const std::vector<std::pair<std::string, Factory>>& registry() {
-  static const std::vector<std::pair<std::string, Factory>> tasks = [] {
-    std::vector<std::pair<std::string, Factory>> t;
+const std::vector<Entry>& registry() {
+  static const std::vector<Entry> tasks = [] {
+    std::vector<Entry> t;
     for (auto config : {fetch::reach_config(), fetch::push_config(), fetch::slide_config(),
                         fetch::pick_and_place_config()})
-      t.emplace_back(config.id, [config](const EnvOptions& o) { return std::make_unique<fetch::FetchEnv>(config, o); });
-    t.emplace_back("HandReach-v0", [](const EnvOptions& o) { return std::make_unique<hand::HandReachEnv>(o); });
+      t.push_back({fetch::task_spec(config), fetch::goal_space(config),
+                   [config](const EnvOptions& o) { return std::make_unique<fetch::FetchEnv>(config, o); }});
+    t.push_back({hand::hand_reach_spec(), hand::hand_reach_goal_space(),
+                 [](const EnvOptions& o) { return std::make_unique<hand::HandReachEnv>(o); }});
     for (const auto& config : hand::manipulate_configs())
-      t.emplace_back(config.id, [config](const EnvOptions& o) { return std::make_unique<hand::HandManipulateEnv>(config, o); });
+      t.push_back({hand::task_spec(config), hand::goal_space(config),
+                   [config](const EnvOptions& o) { return std::make_unique<hand::HandManipulateEnv>(config, o); }});
     for (const auto& config : panda::all_configs())
-      t.emplace_back(config.id, [config](const EnvOptions& o) { return std::make_unique<panda::PandaEnv>(config, o); });
+      t.push_back({panda::task_spec(config), panda::goal_space(config),
+                   [config](const EnvOptions& o) { return std::make_unique<panda::PandaEnv>(config, o); }});
     for (const maze::MazeLayout* layout : {&maze::maze_a(), &maze::maze_b(), &maze::maze_c()})
-      t.emplace_back(layout->id, [layout](const EnvOptions& o) { return std::make_unique<maze::MazeEnv>(*layout, o); });
+      t.push_back({maze::task_spec(*layout), maze::goal_space(*layout),
+                   [layout](const EnvOptions& o) { return std::make_unique<maze::MazeEnv>(*layout, o); }});
     return t;
   }();
   return tasks;
@@ -36,7 +46,7 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
 
 [[noreturn]] void unknown(const std::string& id) {
   std::string known;
-  for (const auto& [name, factory] : registry()) known += (known.empty() ? "" : ", ") + name;
+  for (const Entry& e : registry()) known += (known.empty() ? "" : ", ") + e.spec.id;
   throw std::invalid_argument("unknown task id '" + id + "' (known: " + known + ")");
 }
 
@@ -44,15 +54,23 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
 
 std::vector<std::string> task_ids() {
   std::vector<std::string> ids;
-  for (const auto& [name, factory] : registry()) ids.push_back(name);
+  for (const Entry& e : registry()) ids.push_back(e.spec.id);
   return ids;
 }
 
-std::unique_ptr<Env> make_env(const std::string& id, const EnvOptions& options) {
-  for (const auto& [name, factory] : registry())
-    if (name == id) return factory(options);
+namespace {
+const Entry& entry(const std::string& id) {
+  for (const Entry& e : registry())
+    if (e.spec.id == id) return e;
   unknown(id);
 }
+}  // namespace
+
+std::unique_ptr<Env> make_env(const std::string& id, const EnvOptions& options) { return entry(id).make(options); }
+
+const TaskSpec& task_spec(const std::string& id) { return entry(id).spec; }
+
+const GoalSpace& goal_space(const std::string& id) { return entry(id).goals; }
 
 std::unique_ptr<Policy> make_scripted_policy(const std::string& id) {
   if (auto expert = fetch::make_fetch_expert(id)) return expert;

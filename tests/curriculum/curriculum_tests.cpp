@@ -233,7 +233,7 @@ TEST(ContinuousGoalSampling, StoredStepsKeepTheGoalInForceAndHerStaysInTheEpisod
   ASSERT_EQ(buffer.episodes(), 2);
   std::mt19937_64 rng(1);
   learner::TransitionBatch plain, relabelled;
-  buffer.sample(6000, 0.0, rng, trainer.reward_env(), false, plain);
+  buffer.sample(6000, 0.0, rng, trainer.goal_space(), false, plain);
   // (episode, t) -> the goal of step t and ag_{t+1}.
   std::map<std::pair<int, int>, std::pair<Eigen::VectorXd, Eigen::VectorXd>> steps;
   for (int i = 0; i < 6000; ++i)
@@ -244,7 +244,7 @@ TEST(ContinuousGoalSampling, StoredStepsKeepTheGoalInForceAndHerStaysInTheEpisod
       const bool same = steps[{e, t}].first == steps[{e, t - 1}].first;
       EXPECT_EQ(same, t % 10 != 0) << "episode " << e << ": the goal changes only at t = 10, 20, 30, 40 (t = " << t << ")";
     }
-  buffer.sample(3000, 1.0, rng, trainer.reward_env(), false, relabelled);
+  buffer.sample(3000, 1.0, rng, trainer.goal_space(), false, relabelled);
   for (int i = 0; i < 3000; ++i) {
     const int e = relabelled.episodes[i], t = relabelled.steps[i];
     bool future = false;
@@ -260,7 +260,7 @@ TEST(ContinuousGoalSampling, TheAblationDropsExactlyTheStepsWhereANewGoalTookEff
   trainer.run();
   std::mt19937_64 rng(2);
   learner::TransitionBatch batch;
-  trainer.buffer().sample(5000, 0.8, rng, trainer.reward_env(), false, batch);
+  trainer.buffer().sample(5000, 0.8, rng, trainer.goal_space(), false, batch);
   std::set<int> steps(batch.steps.begin(), batch.steps.end());
   for (int t : {10, 20, 30, 40}) EXPECT_EQ(steps.count(t), 0u) << "t = " << t;
   EXPECT_EQ(steps.size(), 46u) << "every other step is still drawn";

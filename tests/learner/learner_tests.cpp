@@ -249,7 +249,7 @@ TEST_F(HerBuffer, StoresTheGoalInForceWhenEachActionWasTaken) {
   for (const auto& e : episodes) buffer.store(e.episode);
   std::mt19937_64 rng(1);
   TransitionBatch batch;
-  buffer.sample(2000, 0.0, rng, *env, false, batch);
+  buffer.sample(2000, 0.0, rng, env->goal_space(), false, batch);
   int before = 0, after = 0;
   for (int i = 0; i < 2000; ++i) {
     const int k = episode_of(episodes, batch, i);
@@ -270,7 +270,7 @@ TEST_F(HerBuffer, RelabelsOnlyWithFutureAchievedGoalsOfTheSameEpisode) {
   std::mt19937_64 rng(2);
   TransitionBatch batch;
   const int n = 4000;
-  buffer.sample(n, 0.8, rng, *env, false, batch);
+  buffer.sample(n, 0.8, rng, env->goal_space(), false, batch);
   int relabelled = 0;
   for (int i = 0; i < n; ++i) {
     if (!batch.relabelled[i]) continue;
@@ -285,7 +285,7 @@ TEST_F(HerBuffer, RelabelsOnlyWithFutureAchievedGoalsOfTheSameEpisode) {
   }
   EXPECT_NEAR(static_cast<double>(relabelled) / n, 0.8, 0.03);
   // Rewards are the task's own, for whatever goal each transition carries.
-  EXPECT_EQ(batch.rewards, env->compute_reward(batch.next_achieved_goals, batch.goals));
+  EXPECT_EQ(batch.rewards, env->goal_space().compute_reward(batch.next_achieved_goals, batch.goals));
   EXPECT_GT((batch.rewards.array() == 0.0).count(), 0);  // relabelling to ag_{t+1} itself succeeds
   EXPECT_EQ(batch.terminals.sum(), 0.0);                    // FetchReach-v1 does not end on success
 }
@@ -295,7 +295,7 @@ TEST_F(HerBuffer, RecomputesTerminationForRelabelledGoalsWhenEpisodesEndOnSucces
   for (const auto& e : episodes) buffer.store(e.episode);
   std::mt19937_64 rng(3);
   TransitionBatch batch;
-  buffer.sample(1000, 0.8, rng, *env, true, batch);
+  buffer.sample(1000, 0.8, rng, env->goal_space(), true, batch);
   EXPECT_EQ(batch.terminals, Eigen::VectorXd((batch.rewards.array() == 0.0).cast<double>()));
   EXPECT_GT(batch.terminals.sum(), 0.0);
 }
@@ -308,13 +308,13 @@ TEST_F(HerBuffer, OverwritesTheOldestEpisodeWhenFull) {
   EXPECT_EQ(buffer.transitions(), 2 * T);
   std::mt19937_64 rng(4);
   TransitionBatch batch;
-  buffer.sample(500, 0.0, rng, *env, false, batch);
+  buffer.sample(500, 0.0, rng, env->goal_space(), false, batch);
   std::map<int, int> seen = draws_per_episode(episodes, batch);
   EXPECT_EQ(seen.count(0), 0u) << "the first episode was overwritten";
   EXPECT_GT(seen[1], 0);
   EXPECT_GT(seen[2], 0);
   // recent_episodes = 1: only the newest.
-  buffer.sample(200, 0.0, rng, *env, false, batch, 1);
+  buffer.sample(200, 0.0, rng, env->goal_space(), false, batch, 1);
   for (int i = 0; i < 200; ++i) EXPECT_EQ(episode_of(episodes, batch, i), 2);
 }
 
@@ -332,10 +332,10 @@ std::unique_ptr<ReplayBuffer> reloaded(const ReplayBuffer& buffer, const Episode
 
 // The two buffers, drawn from with generators in the same state, give the same batch.
 void expect_same_batches(const ReplayBuffer& x, const ReplayBuffer& y, std::mt19937_64& rng_x, std::mt19937_64& rng_y,
-                         const tasks::Env& env, int n) {
+                         const tasks::GoalSpace& goals, int n) {
   TransitionBatch a, b;
-  x.sample(n, 0.8, rng_x, env, false, a);
-  y.sample(n, 0.8, rng_y, env, false, b);
+  x.sample(n, 0.8, rng_x, goals, false, a);
+  y.sample(n, 0.8, rng_y, goals, false, b);
   EXPECT_EQ(a.observations, b.observations);
   EXPECT_EQ(a.next_observations, b.next_observations);
   EXPECT_EQ(a.goals, b.goals);
@@ -349,11 +349,11 @@ TEST_F(HerBuffer, RoundTripsThroughSaveAndLoad) {
   ReplayBuffer& loaded = *loaded_buffer;
   EXPECT_EQ(loaded.transitions(), buffer.transitions());
   std::mt19937_64 rng_a(9), rng_b(9);
-  expect_same_batches(buffer, loaded, rng_a, rng_b, *env, 300);
+  expect_same_batches(buffer, loaded, rng_a, rng_b, env->goal_space(), 300);
   // Then both go on the same way after new episodes (the ring position came back too).
   buffer.store(episodes[0].episode);
   loaded.store(episodes[0].episode);
-  expect_same_batches(buffer, loaded, rng_a, rng_b, *env, 300);
+  expect_same_batches(buffer, loaded, rng_a, rng_b, env->goal_space(), 300);
 }
 
 // Episodes 0, 1, 2 of the fixture get priorities 1, 3, 0, told apart by their achieved goals.
@@ -374,7 +374,7 @@ TEST_F(HerBuffer, PrioritisedReplayDrawsEpisodesInProportionToTheirPriority) {
   std::mt19937_64 rng(5);
   TransitionBatch batch;
   const int n = 8000;
-  buffer.sample(n, 0.8, rng, *env, false, batch);
+  buffer.sample(n, 0.8, rng, env->goal_space(), false, batch);
   std::map<int, int> seen = draws_per_episode(episodes, batch);
   // 1 : 3 : 0; the binomial standard error of 1/4 over 8000 draws is 0.005.
   EXPECT_NEAR(seen[0] / double(n), 0.25, 0.02);
@@ -390,7 +390,7 @@ TEST_F(HerBuffer, PrioritisedReplayDrawsEpisodesInProportionToTheirPriority) {
   EXPECT_NEAR(early / double(n), 0.5, 0.03);
   EXPECT_NEAR(relabelled / double(n), 0.8, 0.03);
   // The normaliser's draws from the newest episodes stay uniform: the newest is episode 2.
-  buffer.sample(100, 0.0, rng, *env, false, batch, 1);
+  buffer.sample(100, 0.0, rng, env->goal_space(), false, batch, 1);
   for (int i = 0; i < 100; ++i) EXPECT_EQ(episode_of(episodes, batch, i), 2);
 }
 
@@ -401,7 +401,7 @@ TEST_F(HerBuffer, PrioritisedReplayIsUniformWhileEveryPriorityIsZero) {
   std::mt19937_64 rng(6);
   TransitionBatch batch;
   const int n = 6000;
-  buffer.sample(n, 0.0, rng, *env, false, batch);
+  buffer.sample(n, 0.0, rng, env->goal_space(), false, batch);
   std::map<int, int> seen = draws_per_episode(episodes, batch);
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(seen[k] / double(n), 1.0 / 3, 0.025) << "episode " << k;
 }
@@ -414,7 +414,7 @@ TEST_F(HerBuffer, PrioritiesComeBackWithALoadedBuffer) {
   const ReplayBuffer& loaded = *loaded_buffer;
   for (int slot = 0; slot < 3; ++slot) EXPECT_EQ(loaded.episode_priority(slot), buffer.episode_priority(slot));
   std::mt19937_64 rng_a(9), rng_b(9);
-  expect_same_batches(buffer, loaded, rng_a, rng_b, *env, 500);
+  expect_same_batches(buffer, loaded, rng_a, rng_b, env->goal_space(), 500);
 }
 
 TEST(ReplayBuffer, RefusesANegativeOrNonFinitePriority) {

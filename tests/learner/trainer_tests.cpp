@@ -134,6 +134,41 @@ TEST(Trainer, SameSeedGivesTheSameMetrics) {
   EXPECT_EQ(read_file(fs::path(a) / "policy.bin"), read_file(fs::path(b) / "policy.bin"));
 }
 
+TEST(Trainer, TrainsOnTheEnvironmentsItsFactoryMakes) {
+  // The factory's environments are the ones that collect and are evaluated: on another backend the
+  // same seed gives other metrics, and the default factory gives the options' backend.
+  int made = 0;
+  const EnvFactory mujoco = [&made] {
+    ++made;
+    tasks::EnvOptions o;
+    o.backend = "mujoco";
+    return tasks::make_env("FetchReach-v1", o);
+  };
+  TrainOptions on_mujoco = small_run(200);
+  on_mujoco.backend = "mujoco";
+  const std::string a = fresh_dir("factory_a"), b = fresh_dir("factory_b"), c = fresh_dir("factory_c");
+  Trainer(small_run(200), a, {}, mujoco).run();
+  EXPECT_EQ(made, small_run(200).envs);
+  Trainer(on_mujoco, b).run();
+  Trainer(small_run(200), c).run();
+  const auto rows = [](const std::string& d) { return without_timing(csv(fs::path(d) / "metrics.csv")); };
+  EXPECT_EQ(rows(a), rows(b));
+  EXPECT_NE(rows(a), rows(c));
+}
+
+TEST(Trainer, RefusesAFactoryOfAnotherTask) {
+  const EnvFactory push = [] { return tasks::make_env("FetchPush-v1"); };
+  const std::string dir = fresh_dir("factory_other");
+  try {
+    Trainer(small_run(200), dir, {}, push);
+    FAIL() << "a FetchPush env for a FetchReach run was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("FetchPush-v1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("FetchReach-v1"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(fs::path(dir) / "config.json"));
+}
+
 TEST(Trainer, RefusesToOverwriteARun) {
   const std::string dir = fresh_dir("overwrite");
   Trainer(small_run(200), dir).run();

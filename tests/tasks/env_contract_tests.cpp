@@ -31,7 +31,7 @@ Vector far_from(const Env& env, const Vector& goal) {
   far[0] += 10 * env.spec().distance_threshold + 1.0;
   Rng rng(99);
   for (int tries = 0; tries < 100; ++tries) {
-    if (env.goal_distance(far.transpose(), goal.transpose())[0] >= env.spec().distance_threshold) return far;
+    if (env.goal_space().distance(far.transpose(), goal.transpose())[0] >= env.spec().distance_threshold) return far;
     far = env.sample_goal(rng);
   }
   ADD_FAILURE() << "no goal of the task lies beyond the threshold from " << goal.transpose();
@@ -64,7 +64,7 @@ TEST_P(EnvContract, RewardAndSuccessFollowTheDistanceAndThreshold) {
   // A goal at zero distance from itself: the pen's reference distance (tasks.md §5.3) rebuilds the
   // quaternion from Euler angles and, by its sign, calls ~7.5% of orientations far from themselves.
   Vector base = env->sample_goal(rng);
-  for (int tries = 0; tries < 100 && env->goal_distance(base.transpose(), base.transpose())[0] >= th; ++tries)
+  for (int tries = 0; tries < 100 && env->goal_space().distance(base.transpose(), base.transpose())[0] >= th; ++tries)
     base = env->sample_goal(rng);
   // Rows at distances just inside, at, and beyond the threshold along a fixed direction.
   const std::vector<double> distances = {0.0, 0.5 * th, 0.999 * th, th, 1.001 * th};
@@ -82,9 +82,9 @@ TEST_P(EnvContract, RewardAndSuccessFollowTheDistanceAndThreshold) {
   const std::size_t far = distances.size();
   desired.row(far) = base.transpose();
   achieved.row(far) = far_from(*env, base).transpose();
-  const Vector d = env->goal_distance(achieved, desired);
-  const Vector reward = env->compute_reward(achieved, desired);
-  const Vector success = env->is_success(achieved, desired);
+  const Vector d = env->goal_space().distance(achieved, desired);
+  const Vector reward = env->goal_space().compute_reward(achieved, desired);
+  const Vector success = env->goal_space().is_success(achieved, desired);
   for (std::size_t i = 0; i <= far; ++i) {
     const bool inside = d[i] < th;
     EXPECT_EQ(reward[i], inside ? 0.0 : -1.0) << "row " << i << " distance " << d[i];
@@ -94,9 +94,46 @@ TEST_P(EnvContract, RewardAndSuccessFollowTheDistanceAndThreshold) {
   EXPECT_EQ(reward[far], -1.0);
   // The reward step() returns agrees with compute_reward on the same goals.
   const StepResult r = env->step(Vector::Zero(spec.action_dim));
-  const Vector again = env->compute_reward(r.observation.achieved_goal.transpose(), r.observation.desired_goal.transpose());
+  const Vector again = env->goal_space().compute_reward(r.observation.achieved_goal.transpose(), r.observation.desired_goal.transpose());
   EXPECT_EQ(r.reward, again[0]);
   EXPECT_EQ(r.is_success, again[0] == 0.0);
+}
+
+TEST_P(EnvContract, TheGoalSpaceWithoutAWorldRewardsAsTheEpisodeDid) {
+  const TaskSpec& spec = env->spec();
+  const TaskSpec& listed = task_spec(task());
+  EXPECT_EQ(listed.goal_dim, spec.goal_dim);
+  EXPECT_EQ(listed.distance_threshold, spec.distance_threshold);
+  EXPECT_EQ(listed.max_episode_steps, spec.max_episode_steps);
+  // The control step is the scene's physics step times the substeps (0 for a kinematic task).
+  EXPECT_EQ(spec.control_dt, env->world().scene().timestep * spec.substeps);
+  const GoalSpace& goals = goal_space(task());  // the registry's, built with no world
+  EXPECT_EQ(goals.dim(), spec.goal_dim);
+  EXPECT_EQ(goals.distance_threshold(), spec.distance_threshold);
+  // A random episode, its goal switched half-way, graded again in one batch.
+  auto policy = make_random_policy(spec.action_dim);
+  policy->reset(5);
+  Observation o = env->reset(5);
+  GoalBatch achieved(spec.max_episode_steps, spec.goal_dim), desired(spec.max_episode_steps, spec.goal_dim);
+  Vector rewards(spec.max_episode_steps);
+  int n = 0;
+  for (; n < spec.max_episode_steps; ++n) {
+    if (n == spec.max_episode_steps / 2) {
+      env->set_goal(o.achieved_goal);  // reached at once wherever the object stays put
+      o = env->observe();
+    }
+    const StepResult r = env->step(policy->act(o));
+    achieved.row(n) = r.observation.achieved_goal.transpose();
+    desired.row(n) = r.observation.desired_goal.transpose();
+    rewards[n] = r.reward;
+    o = r.observation;
+    if (r.terminated || r.truncated) {
+      ++n;
+      break;
+    }
+  }
+  EXPECT_EQ(goals.compute_reward(achieved.topRows(n), desired.topRows(n)), rewards.head(n));
+  EXPECT_EQ(goals.is_success(achieved.topRows(n), desired.topRows(n)), (rewards.head(n).array() + 1.0).matrix());
 }
 
 TEST_P(EnvContract, SameSeedSameTrajectoryBitForBit) {
@@ -134,7 +171,7 @@ TEST_P(EnvContract, SetGoalMidEpisodeTakesEffectAtOnce) {
   // A goal exactly at the achieved goal: the next observation shows it and the reward is 0.
   env->set_goal(before.achieved_goal);
   EXPECT_EQ(env->observe().desired_goal, before.achieved_goal);
-  const Vector here = env->compute_reward(before.achieved_goal.transpose(), env->observe().desired_goal.transpose());
+  const Vector here = env->goal_space().compute_reward(before.achieved_goal.transpose(), env->observe().desired_goal.transpose());
   EXPECT_EQ(here[0], 0.0);
   // A goal far away: the step's reward is -1 and desired_goal is the new one.
   const Vector far = far_from(*env, before.achieved_goal);

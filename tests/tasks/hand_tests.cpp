@@ -81,7 +81,7 @@ TEST(HandReach, TheThresholdIsOnTheWhole15DNormNotPerFinger) {
   const double per_axis[3] = {0.0044 / std::sqrt(3.0), 0.0046 / std::sqrt(3.0), 0.0};
   for (int r = 0; r < 3; ++r) achieved.row(r) = (goal + Vector::Constant(15, per_axis[r])).transpose();
   achieved(2, 0) += 0.0101;  // one tip alone 1.01 cm off
-  const Vector reward = env->compute_reward(achieved, desired);
+  const Vector reward = env->goal_space().compute_reward(achieved, desired);
   EXPECT_EQ(reward[0], 0.0);   // norm 0.0098
   EXPECT_EQ(reward[1], -1.0);  // norm 0.0103: every tip still within 4.6 mm
   EXPECT_EQ(reward[2], -1.0);
@@ -133,9 +133,9 @@ TEST(HandManipulate, SuccessNeedsBothThePositionAndTheRotationThreshold) {
     a.row(i) = rows[i].first.transpose();
     d.row(i) = desired.transpose();
   }
-  const Vector reward = block->compute_reward(a, d);
+  const Vector reward = block->goal_space().compute_reward(a, d);
   for (std::size_t i = 0; i < rows.size(); ++i) EXPECT_EQ(reward[i], rows[i].second) << "row " << i;
-  EXPECT_NEAR(block->goal_distance(a, d)[3], 2 * M_PI / 0.1, 1e-6);  // distances are in thresholds
+  EXPECT_NEAR(block->goal_space().distance(a, d)[3], 2 * M_PI / 0.1, 1e-6);  // distances are in thresholds
 }
 
 TEST(HandManipulate, RotationTasksIgnorePositionAndThePenIgnoresItsSpin) {
@@ -147,7 +147,7 @@ TEST(HandManipulate, RotationTasksIgnorePositionAndThePenIgnoresItsSpin) {
   a.row(0) = pose_goal(p + Vec3(0.2, 0, 0), q * about(0.05, Vec3::UnitZ())).transpose();  // far, turned right
   a.row(1) = pose_goal(p, q * about(0.15, Vec3::UnitZ())).transpose();
   d.row(0) = d.row(1) = pose_goal(p, q).transpose();
-  EXPECT_EQ(rotate->compute_reward(a, d), Eigen::Vector2d(0.0, -1.0));
+  EXPECT_EQ(rotate->goal_space().compute_reward(a, d), Eigen::Vector2d(0.0, -1.0));
 
   auto pen = manipulate("HandManipulatePen-v0");
   pen->reset(0);
@@ -158,7 +158,7 @@ TEST(HandManipulate, RotationTasksIgnorePositionAndThePenIgnoresItsSpin) {
   pa.row(1) = pose_goal(p, about(0.2, Vec3::UnitX()) * tilted).transpose();                      // tilt counts
   pa.row(2) = pose_goal(p + Vec3(0.06, 0, 0), tilted).transpose();  // the pen's position threshold is 5 cm
   pd.row(0) = pd.row(1) = pd.row(2) = pose_goal(p, tilted).transpose();
-  EXPECT_EQ(pen->compute_reward(pa, pd), Eigen::Vector3d(0.0, -1.0, -1.0));
+  EXPECT_EQ(pen->goal_space().compute_reward(pa, pd), Eigen::Vector3d(0.0, -1.0, -1.0));
 }
 
 // tasks.md §5.3: the rotation goals of each variant.

@@ -200,7 +200,7 @@ TEST(PandaFlip, DistanceIsPerRowAndSignInvariant) {
     a.row(i) = env->sample_goal(rng).transpose();
     g.row(i) = env->sample_goal(rng).transpose();
   }
-  const Vector d = env->goal_distance(a, g);
+  const Vector d = env->goal_space().distance(a, g);
   ASSERT_EQ(d.size(), n);  // one per row, not an n x n matrix
   for (int i = 0; i < n; ++i) {
     const double dot = a.row(i).dot(g.row(i));
@@ -211,8 +211,8 @@ TEST(PandaFlip, DistanceIsPerRowAndSignInvariant) {
     EXPECT_NEAR(d[i], std::pow(std::sin(theta / 2), 2), 1e-9);
   }
   const GoalBatch minus_a = -a;
-  EXPECT_LT((env->goal_distance(minus_a, g) - d).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_LT(env->goal_distance(a, a).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((env->goal_space().distance(minus_a, g) - d).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT(env->goal_space().distance(a, a).cwiseAbs().maxCoeff(), 1e-12);
   // The threshold 0.2 is a rotation of 2 asin(sqrt(0.2)) = 53.13 degrees.
   const double limit = 2 * std::asin(std::sqrt(0.2));
   GoalBatch one(2, 4), id(2, 4);
@@ -221,7 +221,7 @@ TEST(PandaFlip, DistanceIsPerRowAndSignInvariant) {
     one.row(r) << std::sin(theta / 2), 0, 0, std::cos(theta / 2);
     id.row(r) << 0, 0, 0, 1;
   }
-  EXPECT_EQ(env->compute_reward(one, id), Eigen::Vector2d(0.0, -1.0));
+  EXPECT_EQ(env->goal_space().compute_reward(one, id), Eigen::Vector2d(0.0, -1.0));
 }
 
 TEST(PandaStack, ObservationHoldsBothCubesAndMarkersBothGoals) {

@@ -52,7 +52,7 @@ class GoalScorer {
  public:
   virtual ~GoalScorer() = default;
   virtual Eigen::VectorXd score(const tasks::Observation& at, const learner::RowMatrix& goals) const = 0;
-  virtual void after_updates(const learner::ReplayBuffer&, std::int64_t, std::mt19937_64&, const tasks::Env&, bool) {}
+  virtual void after_updates(const learner::ReplayBuffer&, std::int64_t, std::mt19937_64&, const tasks::GoalSpace&, bool) {}
   virtual void episodes_finished(std::int64_t) {}
   virtual void save(learner::ByteWriter&) const {}
   virtual void load(learner::ByteReader&) {}
@@ -91,7 +91,7 @@ class ValueEnsemble final : public GoalScorer {
   // Each member's clipped Q at (s, pi(s, g), g): members x goals.
   Eigen::MatrixXd member_values(const tasks::Observation& at, const learner::RowMatrix& goals) const;
   void after_updates(const learner::ReplayBuffer& buffer, std::int64_t updates, std::mt19937_64& rng,
-                     const tasks::Env& reward_env, bool terminate_on_success) override;
+                     const tasks::GoalSpace& goal_space, bool terminate_on_success) override;
   void save(learner::ByteWriter& out) const override;
   void load(learner::ByteReader& in) override;
   // The members' networks, for tests that set them by hand.
@@ -117,7 +117,7 @@ class CurriculumSelector final : public learner::GoalSelector {
   learner::GoalDecision choose(const tasks::Env& env, const tasks::Observation& at, int t,
                                std::mt19937_64& rng) const override;
   void after_updates(const learner::ReplayBuffer& buffer, std::int64_t updates, std::mt19937_64& rng,
-                     const tasks::Env& reward_env, bool terminate_on_success) override;
+                     const tasks::GoalSpace& goal_space, bool terminate_on_success) override;
   void episodes_finished(std::int64_t total) override;
   void save(learner::ByteWriter& out) const override;
   void load(learner::ByteReader& in) override;

@@ -32,8 +32,8 @@ class GoalSelector {
   virtual GoalDecision choose(const tasks::Env& env, const tasks::Observation& at, int t, std::mt19937_64& rng) const = 0;
   // After each cycle's SAC updates: train any models of the selector's own on the buffer.
   virtual void after_updates(const ReplayBuffer& buffer, std::int64_t updates, std::mt19937_64& rng,
-                             const tasks::Env& reward_env, bool terminate_on_success) {
-    (void)buffer, (void)updates, (void)rng, (void)reward_env, (void)terminate_on_success;
+                             const tasks::GoalSpace& goal_space, bool terminate_on_success) {
+    (void)buffer, (void)updates, (void)rng, (void)goal_space, (void)terminate_on_success;
   }
   // The count of training episodes finished so far, after each cycle.
   virtual void episodes_finished(std::int64_t total) { (void)total; }

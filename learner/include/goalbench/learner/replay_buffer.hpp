@@ -82,10 +82,10 @@ class ReplayBuffer {
   // episodes when that is positive; by priority from all episodes when one is set). With
   // probability future_p a transition's goal is replaced by the achieved goal of a uniformly chosen
   // later step of its episode (t' in t+1 .. L), HER's "future" strategy. Rewards come from
-  // env.compute_reward for every transition; terminals are the successes when
+  // the task's goal space (compute_reward) for every transition; terminals are the successes when
   // `terminate_on_success`. Reuses `out`'s storage.
-  void sample(int batch_size, double future_p, std::mt19937_64& rng, const tasks::Env& env, bool terminate_on_success,
-              TransitionBatch& out, int recent_episodes = 0) const;
+  void sample(int batch_size, double future_p, std::mt19937_64& rng, const tasks::GoalSpace& goals,
+              bool terminate_on_success, TransitionBatch& out, int recent_episodes = 0) const;
 
   std::int64_t transitions() const { return transitions_; }
   int episodes() const { return stored_slots_; }

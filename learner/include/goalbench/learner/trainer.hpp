@@ -57,6 +57,12 @@ struct TrainOptions {
   nlohmann::json curriculum;
 };
 
+// Makes one environment of the run's task (the trainer calls it once per collecting environment):
+// any backend, a wrapped env, a test's env. Its spec's id must be the run's task.
+using EnvFactory = std::function<std::unique_ptr<tasks::Env>()>;
+// The default: tasks::make_env(options.task) on options.backend, with options.terminate_on_success.
+EnvFactory env_factory(const TrainOptions& options);
+
 // Builds the goal selector of a run from its options (the curriculum module provides one).
 using GoalSelectorFactory =
     std::function<std::unique_ptr<GoalSelector>(const TrainOptions&, Sac& agent, const tasks::TaskSpec& spec)>;
@@ -88,14 +94,17 @@ struct GoalStatistics {
 
 class Trainer {
  public:
-  // A new run in `out_dir` (created; refused if it already holds a run). Without a factory the
-  // training episodes pursue the task's own goal, one per episode.
-  Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFactory& selectors = {});
+  // A new run in `out_dir` (created; refused if it already holds a run). Without a selector factory
+  // the training episodes pursue the task's own goal, one per episode; without an env factory the
+  // environments are env_factory(options)'s.
+  Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFactory& selectors = {},
+          const EnvFactory& make_env = {});
   // Continues the run in `run_dir` from its last checkpoint (or from the start if it has none);
   // `steps`, when given, replaces the run's total. Throws naming the file if the configuration or
   // the checkpoint is unreadable or corrupt, before anything in the directory is changed.
   static std::unique_ptr<Trainer> resume(const std::string& run_dir, std::optional<std::int64_t> steps = {},
-                                         const GoalSelectorFactory& selectors = {});
+                                         const GoalSelectorFactory& selectors = {},
+                                         const EnvFactory& make_env = {});
   ~Trainer();
 
   // Trains to options().steps. `progress`: a one-line display rewritten in place when `live`,
@@ -108,12 +117,14 @@ class Trainer {
   const TrainOptions& options() const { return options_; }
   const Sac& agent() const { return *agent_; }
   const ReplayBuffer& buffer() const { return *buffer_; }
-  const tasks::Env& reward_env() const { return *reward_env_; }
+  // The task's goals (compute_reward for the replay buffer), from the first environment.
+  const tasks::GoalSpace& goal_space() const { return envs_.front()->goal_space(); }
   std::int64_t env_steps() const { return env_steps_; }
   const std::vector<EvalRow>& rows() const { return rows_; }
 
  private:
-  Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFactory& selectors, bool resuming);
+  Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFactory& selectors, const EnvFactory& make_env,
+          bool resuming);
   struct Collected;
   void collect_cycle(Collected& out);
   EvalRow evaluate();
@@ -126,7 +137,6 @@ class Trainer {
   tasks::TaskSpec spec_;
   bool terminate_on_success_ = false;
   std::vector<std::unique_ptr<tasks::Env>> envs_;
-  std::unique_ptr<tasks::Env> reward_env_;  // compute_reward for the replay buffer
   std::unique_ptr<Sac> agent_;
   std::unique_ptr<GoalSelector> selector_;
   std::unique_ptr<ReplayBuffer> buffer_;

@@ -7,7 +7,7 @@
 #include "goalbench/render/image.hpp"
 #include "goalbench/render/renderer.hpp"
 #include "goalbench/render/video.hpp"
-#include "goalbench/tasks/env.hpp"
+#include "goalbench/tasks/episode.hpp"
 
 #include <cstdint>
 #include <filesystem>
@@ -41,11 +41,7 @@ struct EpisodeRenderOptions {
   bool overlay = true;           // the text strip: task, episode, step, reward, success
 };
 
-struct EpisodeSummary {
-  double ret = 0.0;
-  int length = 0;
-  bool success = false;  // is_success of the last step
-};
+using EpisodeSummary = tasks::EpisodeResult;
 
 // The frame of the env's current state: its world, its goal markers, an optional caption.
 void render_env_frame(Renderer& renderer, const tasks::Env& env, const physics::Camera& camera, Image& out);

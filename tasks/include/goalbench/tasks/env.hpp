@@ -2,6 +2,7 @@
 #pragma once
 
 #include "goalbench/physics/world.hpp"
+#include "goalbench/tasks/goal_space.hpp"
 
 #include <Eigen/Core>
 
@@ -13,9 +14,6 @@
 
 namespace goalbench::tasks {
 
-using Vector = Eigen::VectorXd;
-// A batch of goals, one per row.
-using GoalBatch = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 // Tasks draw randomness only from the generator they are handed.
 using Rng = std::mt19937_64;
 
@@ -40,6 +38,9 @@ struct TaskSpec {
   int action_dim = 0;
   int max_episode_steps = 0;
   int substeps = 0;         // physics steps per env step
+  // Seconds per env step: the physics timestep x substeps (MuJoCo: opt.timestep x n_substeps);
+  // 0 for a kinematic task whose steps take no physics time (the mazes).
+  double control_dt = 0.0;
   double distance_threshold = 0.0;
   bool terminate_on_success = false;  // the task's default
   std::string details;                // one line for `goalbench list --details`
@@ -77,12 +78,8 @@ class Env {
   // Clips the action to [-1, 1]. Throws std::invalid_argument for a wrong size or a non-finite entry.
   StepResult step(const Vector& action);
 
-  // Sparse reward per row: 0 where distance < threshold, else -1.
-  Vector compute_reward(const GoalBatch& achieved, const GoalBatch& desired) const;
-  // 1 where distance < threshold, else 0, per row.
-  Vector is_success(const GoalBatch& achieved, const GoalBatch& desired) const;
-  // The task's goal distance per row (Euclidean unless the task says otherwise).
-  virtual Vector goal_distance(const GoalBatch& achieved, const GoalBatch& desired) const;
+  // The task's goals without the world: distance, threshold, compute_reward, is_success.
+  const GoalSpace& goal_space() const { return goals_; }
 
   // A goal from the task's goal distribution, given the current episode's start.
   virtual Vector sample_goal(Rng& rng) const = 0;
@@ -106,11 +103,10 @@ class Env {
   const physics::World& world() const { return *world_; }
 
  protected:
-  Env(TaskSpec spec, const EnvOptions& options);
+  // `goals` must be the task's (make_goal_space(spec.id) gives the same one without a world).
+  Env(TaskSpec spec, GoalSpace goals, const EnvOptions& options);
   // Compiles the scene on the chosen backend. Called once by the task's constructor.
   void build_world(const physics::Scene& scene);
-  // Throws std::invalid_argument unless both batches are N x goal_dim.
-  void check_goal_batches(const GoalBatch& achieved, const GoalBatch& desired) const;
 
   // Hooks, in the order of an episode.
   virtual void initialize_episode(Rng& rng) = 0;   // set the physics state; the goal follows
@@ -123,6 +119,7 @@ class Env {
 
  private:
   TaskSpec spec_;
+  GoalSpace goals_;
   EnvOptions options_;
   std::unique_ptr<physics::World> world_;
   Vector goal_;

@@ -15,6 +15,11 @@ std::vector<std::string> task_ids();
 // Throws std::invalid_argument naming the id (and listing the known ones) if it is unknown.
 std::unique_ptr<Env> make_env(const std::string& id, const EnvOptions& options = {});
 
+// A task's spec and its goal space, without building a world (the same an env of that id has).
+// Throw std::invalid_argument as make_env does for an unknown id.
+const TaskSpec& task_spec(const std::string& id);
+const GoalSpace& goal_space(const std::string& id);
+
 // A scripted expert written against the public interface of the task, for a task of that id.
 std::unique_ptr<Policy> make_scripted_policy(const std::string& id);
 std::unique_ptr<Policy> make_random_policy(int action_dim);
