@@ -40,6 +40,7 @@ set(GOALBENCH_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
 set(GOALBENCH_REFERENCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/reference-assets"
     CACHE PATH "Reference robot data (Gymnasium-Robotics MJCF, Panda URDF)")
 
+add_subdirectory(io)
 add_subdirectory(physics)
 add_subdirectory(robots)
 add_subdirectory(tasks)

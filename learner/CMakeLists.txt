@@ -9,5 +9,5 @@ add_library(goalbench_learner
 target_include_directories(goalbench_learner PUBLIC include)
 target_link_libraries(goalbench_learner
   PUBLIC goalbench_tasks Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE Threads::Threads)
+  PRIVATE goalbench_io Threads::Threads)
 target_compile_features(goalbench_learner PUBLIC cxx_std_20)

@@ -20,5 +20,5 @@ target_include_directories(goalbench_render PUBLIC include)
 target_include_directories(goalbench_render SYSTEM PRIVATE ${STB_EASY_FONT_DIR})
 target_link_libraries(goalbench_render
   PUBLIC goalbench_physics goalbench_tasks
-  PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG Threads::Threads)
+  PRIVATE goalbench_io PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG Threads::Threads)
 

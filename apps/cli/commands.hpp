@@ -106,8 +106,9 @@ struct PlotOptions {
 };
 int run_plot(const PlotOptions& options, std::ostream& out, std::ostream& err);
 
-// Runs PYTHON scripts/<script_name> --out OUTPUT.tmp.EXT OPTIONS... INPUTS... (PYTHON: $GOALBENCH_PYTHON or
-// /usr/bin/python3, which has matplotlib), then renames the image to OUTPUT. Throws
+// Runs PYTHON scripts/<script_name> --out STEM.tmp.XXXXXXXX.EXT OPTIONS... INPUTS... (a temporary
+// beside OUTPUT, io::AtomicFile; PYTHON: $GOALBENCH_PYTHON or /usr/bin/python3, which has
+// matplotlib), then renames the image to OUTPUT. Throws
 // std::runtime_error naming the command and why if it cannot run, fails or writes nothing; no
 // file is left under OUTPUT then. Returns what the script printed.
 std::string run_plot_script(const std::string& script_name, const std::filesystem::path& output,

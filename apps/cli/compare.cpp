@@ -9,6 +9,7 @@
 // backend replays its own actions too, which checks determinism.
 #include "commands.hpp"
 
+#include "goalbench/io/atomic_file.hpp"
 #include "goalbench/physics/world.hpp"
 #include "goalbench/tasks/registry.hpp"
 
@@ -22,7 +23,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <limits>
 #include <sstream>
@@ -438,29 +438,6 @@ std::string file_safe(const std::string& id) {
   return s;
 }
 
-// Writes PATH.tmp and renames it to PATH, so that no partial file ever has the final name.
-void write_atomically(const fs::path& path, const std::string& content) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("cannot write '" + tmp.string() + "'");
-    f << content;
-    f.close();
-    if (!f) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw std::runtime_error("error writing '" + tmp.string() + "'");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw std::runtime_error("cannot rename '" + tmp.string() + "' to '" + path.string() + "': " + ec.message());
-  }
-}
-
 }  // namespace
 
 int run_compare(const CompareOptions& o, std::ostream& out, std::ostream& err) {
@@ -482,11 +459,11 @@ int run_compare(const CompareOptions& o, std::ostream& out, std::ostream& err) {
     fs::create_directories(dir, ec);
     if (ec || !fs::is_directory(dir))
       throw std::runtime_error("cannot create output folder '" + dir.string() + "'" + (ec ? ": " + ec.message() : ""));
-    write_atomically(dir / "compare.json", j.dump(2) + "\n");
-    write_atomically(dir / "compare.md", markdown(results, o, backends));
+    io::atomic_write(dir / "compare.json", j.dump(2) + "\n");
+    io::atomic_write(dir / "compare.md", markdown(results, o, backends));
     for (const TaskResult& t : results) {
       csvs.push_back(dir / ("divergence_" + file_safe(t.task) + ".csv"));
-      write_atomically(csvs.back(), divergence_csv(t));
+      io::atomic_write(csvs.back(), divergence_csv(t));
     }
   }
 

@@ -1,6 +1,8 @@
 // Plots are drawn by matplotlib scripts in scripts/, run as a child process; this runs one.
 #include "commands.hpp"
 
+#include "goalbench/io/atomic_file.hpp"
+
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -51,7 +53,8 @@ std::string run_plot_script(const std::string& script_name, const fs::path& outp
   const std::string python = python_env && *python_env ? python_env : "/usr/bin/python3";
   const fs::path script = fs::path(GOALBENCH_SCRIPTS_DIR) / script_name;
   // The temporary keeps the extension: matplotlib picks the format from it.
-  const fs::path tmp = output.parent_path() / (output.stem().string() + ".tmp" + output.extension().string());
+  io::AtomicFile image(output, io::TemporaryName::kKeepsExtension);
+  const fs::path& tmp = image.temporary();
   const fs::path log = output.string() + ".log";
 
   std::vector<std::string> args{python, script.string(), "--out", tmp.string()};
@@ -63,9 +66,9 @@ std::string run_plot_script(const std::string& script_name, const fs::path& outp
     command += shell_quote(a);
   }
 
+  // The image's temporary goes with `image` unless it was committed.
   auto cleanup = [&] {
     std::error_code ec;
-    fs::remove(tmp, ec);
     fs::remove(log, ec);
   };
   auto fail = [&](const std::string& why) {
@@ -104,9 +107,13 @@ std::string run_plot_script(const std::string& script_name, const fs::path& outp
     fail(code == 127 && printed.empty() ? "cannot run: exit status 127 (no such program?)"
                                         : "exited with status " + std::to_string(code) + detail);
   }
-  if (!fs::is_regular_file(tmp, ec)) fail("wrote no image" + detail);
-  fs::rename(tmp, output, ec);
-  if (ec) fail("ran, but renaming '" + tmp.string() + "' to '" + output.string() + "' failed: " + ec.message());
+  const auto size = fs::file_size(tmp, ec);  // the temporary exists from the start: empty is nothing written
+  if (ec || size == 0) fail("wrote no image" + detail);
+  try {
+    image.commit();
+  } catch (const std::runtime_error& e) {
+    fail(std::string("ran, but ") + e.what());
+  }
   std::string text = read_text(log);
   cleanup();
   return text;

@@ -1,27 +1,27 @@
 // goalbench rollout: run episodes of a task with a policy (or an open-loop action file).
 #include "commands.hpp"
 
+#include "goalbench/io/atomic_file.hpp"
 #include "goalbench/physics/world.hpp"
 #include "goalbench/tasks/registry.hpp"
 
 #include <nlohmann/json.hpp>
 
-#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
-#include <system_error>
 
 namespace goalbench::cli {
 namespace {
 
-// Writes FILE.tmp and renames it to FILE on commit(), so that a failure leaves no partial file
-// under the final name (the temporary is removed if commit() is never reached).
+// Writes a temporary beside FILE and renames it to FILE on commit() (io::AtomicFile), so that a
+// failure leaves no partial file under the final name (the temporary is removed if commit() is
+// never reached).
 class TraceWriter {
  public:
-  TraceWriter(std::string path, const tasks::TaskSpec& spec) : path_(std::move(path)), tmp_(path_ + ".tmp"), spec_(spec) {
-    out_.open(tmp_, std::ios::binary | std::ios::trunc);
-    if (!out_) throw std::runtime_error("cannot write trace file '" + tmp_ + "'");
+  TraceWriter(const std::string& path, const tasks::TaskSpec& spec) : file_(path), spec_(spec) {
+    out_.open(file_.temporary(), std::ios::binary | std::ios::trunc);
+    if (!out_) throw std::runtime_error("cannot write trace file '" + path + "'");
     out_ << std::setprecision(17);
     out_ << "episode,t";
     auto columns = [&](const char* prefix, int n) {
@@ -35,13 +35,6 @@ class TraceWriter {
   }
   TraceWriter(const TraceWriter&) = delete;
   TraceWriter& operator=(const TraceWriter&) = delete;
-  ~TraceWriter() {
-    if (!committed_) {
-      out_.close();
-      std::error_code ec;
-      std::filesystem::remove(tmp_, ec);
-    }
-  }
 
   void row(int episode, int t, const tasks::Vector& action, const tasks::StepResult& r) {
     out_ << episode << ',' << t;
@@ -60,18 +53,14 @@ class TraceWriter {
 
   void commit() {
     out_.close();
-    if (!out_) throw std::runtime_error("error writing trace file '" + tmp_ + "'");
-    std::error_code ec;
-    std::filesystem::rename(tmp_, path_, ec);
-    if (ec) throw std::runtime_error("cannot rename '" + tmp_ + "' to '" + path_ + "': " + ec.message());
-    committed_ = true;
+    if (!out_) throw std::runtime_error("error writing trace file '" + file_.path().string() + "'");
+    file_.commit();
   }
 
  private:
-  std::string path_, tmp_;
+  io::AtomicFile file_;  // declared before out_: the stream is closed before the temporary is removed
   const tasks::TaskSpec& spec_;
   std::ofstream out_;
-  bool committed_ = false;
 };
 
 struct EpisodeResult {

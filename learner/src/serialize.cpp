@@ -1,13 +1,12 @@
 #include "goalbench/learner/serialize.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
+#include "goalbench/io/atomic_file.hpp"
 
 #include <cerrno>
-#include <cstdio>
-#include <filesystem>
+#include <cstring>
 #include <fstream>
 #include <iterator>
+#include <string_view>
 
 namespace goalbench::learner {
 namespace {
@@ -23,36 +22,6 @@ std::uint64_t fnv1a64(const unsigned char* data, std::size_t size) {
 
 std::string error_text() { return std::strerror(errno); }
 
-// Writes the bytes to PATH.tmp, fsyncs, renames over PATH; the temporary is removed on failure.
-void write_atomically(const std::string& path, const void* data, std::size_t size) {
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot write '" + tmp + "': " + error_text());
-  const auto* p = static_cast<const unsigned char*>(data);
-  std::size_t written = 0;
-  while (written < size) {
-    const ssize_t n = ::write(fd, p + written, size - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const std::string why = error_text();
-      ::close(fd);
-      std::remove(tmp.c_str());
-      throw std::runtime_error("error writing '" + tmp + "': " + why);
-    }
-    written += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const std::string why = error_text();
-    std::remove(tmp.c_str());
-    throw std::runtime_error("error writing '" + tmp + "': " + why);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = error_text();
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + why);
-  }
-}
-
 }  // namespace
 
 void write_checked_file(const std::string& path, const char (&magic)[9], const std::vector<unsigned char>& payload) {
@@ -61,7 +30,7 @@ void write_checked_file(const std::string& path, const char (&magic)[9], const s
   out.put<std::uint64_t>(payload.size());
   out.put_bytes(payload.data(), payload.size());
   out.put<std::uint64_t>(fnv1a64(payload.data(), payload.size()));
-  write_atomically(path, out.bytes().data(), out.bytes().size());
+  io::atomic_write(path, std::string_view(reinterpret_cast<const char*>(out.bytes().data()), out.bytes().size()));
 }
 
 std::vector<unsigned char> read_checked_file(const std::string& path, const char (&magic)[9]) {
@@ -83,10 +52,6 @@ std::vector<unsigned char> read_checked_file(const std::string& path, const char
   if (stored != fnv1a64(bytes.data() + 16, length))
     throw std::runtime_error("'" + path + "' is corrupt: checksum mismatch");
   return {bytes.begin() + 16, bytes.begin() + 16 + static_cast<std::ptrdiff_t>(length)};
-}
-
-void write_text_file_atomically(const std::string& path, const std::string& text) {
-  write_atomically(path, text.data(), text.size());
 }
 
 }  // namespace goalbench::learner

@@ -5,6 +5,7 @@
 // Evaluations fall on cycle boundaries, each followed by a checkpoint.
 #include "goalbench/learner/trainer.hpp"
 
+#include "goalbench/io/atomic_file.hpp"
 #include "goalbench/learner/serialize.hpp"
 #include "goalbench/tasks/registry.hpp"
 
@@ -366,8 +367,8 @@ Trainer::Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFa
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create run directory '" + dir_ + "': " + ec.message());
-  write_text_file_atomically((dir / "config.json").string(), to_json(options_).dump(2) + "\n");
-  write_text_file_atomically((dir / "metrics.csv").string(), metrics_header());
+  io::atomic_write(dir / "config.json", to_json(options_).dump(2) + "\n");
+  io::atomic_write(dir / "metrics.csv", metrics_header());
 }
 
 Trainer::~Trainer() = default;
@@ -394,8 +395,8 @@ std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, std::option
                              std::to_string(t->rows_.size()) + "; the run directory was changed by hand");
   std::string text = metrics_header();
   for (const EvalRow& r : t->rows_) text += csv_row(r);
-  write_text_file_atomically(metrics, text);
-  if (steps) write_text_file_atomically((dir / "config.json").string(), to_json(t->options_).dump(2) + "\n");
+  io::atomic_write(metrics, text);
+  if (steps) io::atomic_write(dir / "config.json", to_json(t->options_).dump(2) + "\n");
   return t;
 }
 

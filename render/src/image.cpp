@@ -1,6 +1,6 @@
 #include "goalbench/render/image.hpp"
 
-#include "atomic_file.hpp"
+#include "goalbench/io/atomic_file.hpp"
 
 #include <png.h>
 
@@ -26,7 +26,7 @@ void write_png(const std::filesystem::path& path, const Image& image) {
       image.rgba.size() != static_cast<std::size_t>(image.width) * image.height * 4)
     throw std::invalid_argument("write_png '" + path.string() + "': image " + std::to_string(image.width) + "x" +
                                 std::to_string(image.height) + " with " + std::to_string(image.rgba.size()) + " bytes");
-  detail::AtomicFile file(path);
+  io::AtomicFile file(path);
   {
     File out(std::fopen(file.temporary().c_str(), "wb"));
     if (!out) throw std::runtime_error("cannot write PNG '" + path.string() + "': " + std::strerror(errno));

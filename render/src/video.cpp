@@ -1,6 +1,6 @@
 #include "goalbench/render/video.hpp"
 
-#include "atomic_file.hpp"
+#include "goalbench/io/atomic_file.hpp"
 
 extern "C" {
 #include <libavcodec/avcodec.h>
@@ -34,7 +34,7 @@ std::string av_error(int code) {
 
 struct Mp4Writer::Impl {
   std::filesystem::path path;
-  std::optional<detail::AtomicFile> file;
+  std::optional<io::AtomicFile> file;
   int width = 0, height = 0, frames = 0;
   bool finished = false;
   AVFormatContext* format = nullptr;

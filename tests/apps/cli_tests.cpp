@@ -39,6 +39,7 @@ std::size_t count_fields(const std::string& line) {
 }
 
 using goalbench::cli::testing::TempDir;
+using goalbench::cli::testing::holds_a_temporary;
 
 const std::vector<std::string> kFetch = {"FetchReach-v1", "FetchPush-v1", "FetchSlide-v1", "FetchPickAndPlace-v1"};
 
@@ -103,7 +104,7 @@ TEST(Cli, TraceAndReplayReproduceTheRolloutBitForBit) {
   const Result a = run({"rollout", "--task", "FetchReach-v1", "--policy", "random", "--episodes", "2", "--seed", "7",
                         "--json", "--trace", trace.string()});
   ASSERT_EQ(a.code, 0) << a.err;
-  EXPECT_FALSE(fs::exists(trace.string() + ".tmp"));
+  EXPECT_FALSE(holds_a_temporary(dir.path()));
   const auto rows = read_lines(trace);
   ASSERT_EQ(rows.size(), 1u + 50u * 2u);
   EXPECT_EQ(rows[0].rfind("episode,t,a0,a1,a2,a3,o0,", 0), 0u) << rows[0];
@@ -220,7 +221,7 @@ TEST(Cli, FailedRolloutLeavesNoTraceFile) {
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("episode 1"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(trace));
-  EXPECT_FALSE(fs::exists(trace.string() + ".tmp"));
+  EXPECT_FALSE(holds_a_temporary(dir.path()));
 }
 
 TEST(Cli, UsageErrorsExitWithTwo) {

@@ -39,6 +39,7 @@ std::vector<std::string> lines_of(const std::string& text) {
 }
 
 using goalbench::cli::testing::TempDir;
+using goalbench::cli::testing::holds_a_temporary;
 
 bool has_backend(const std::string& name) {
   const auto names = goalbench::physics::backend_names();
@@ -143,7 +144,7 @@ TEST(Compare, AFailedPlotNamesTheCommandAndKeepsTheOtherFiles) {
   for (const char* name : {"compare.md", "compare.json", "divergence_FetchReach-v1.csv"})
     EXPECT_TRUE(fs::is_regular_file(dir / name)) << name;
   EXPECT_FALSE(fs::exists(dir / "divergence.png"));
-  EXPECT_FALSE(fs::exists(dir / "divergence.tmp.png"));
+  EXPECT_FALSE(holds_a_temporary(dir.path()));
 }
 
 TEST(Compare, ASingleBackendIsAUsageError) {

@@ -274,7 +274,7 @@ TEST(Png, WritesTheTopRowFirstAndReadsBack) {
     image.rgba[x * 4 + 3] = image.rgba[(2 * 4 + x) * 4 + 3] = 255;
   }
   write_png(dir / "t.png", image);
-  EXPECT_FALSE(std::filesystem::exists(dir / "t.png.tmp"));
+  EXPECT_FALSE(testing::holds_a_temporary(dir.path()));
   const Image back = read_png(dir / "t.png");
   ASSERT_EQ(back.width, 4);
   ASSERT_EQ(back.height, 3);

@@ -74,4 +74,11 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+// Whether a writer left a temporary (io::AtomicFile's NAME.tmp.XXXXXXXX) in the folder.
+inline bool holds_a_temporary(const std::filesystem::path& dir) {
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    if (entry.path().filename().string().find(".tmp") != std::string::npos) return true;
+  return false;
+}
+
 }  // namespace goalbench::render::testing

@@ -98,7 +98,7 @@ TEST(Mp4, DecodesBackWithTheFrameCountSizeDurationAndContent) {
     EXPECT_EQ(writer.frames(), 12);
   }
   ASSERT_TRUE(std::filesystem::exists(path));
-  EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
+  EXPECT_FALSE(testing::holds_a_temporary(dir.path()));
   const Decoded d = decode(path);
   EXPECT_EQ(d.codec, "h264");
   EXPECT_EQ(d.width, 64);

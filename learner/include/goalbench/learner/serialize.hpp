@@ -103,14 +103,11 @@ class ByteReader {
 };
 
 // Writes `path` as: magic (8 bytes), payload length, payload, FNV-1a 64 checksum of the payload.
-// The bytes go to a temporary file in the same folder, flushed to disk, then renamed over `path`,
-// so a reader sees the old file or the new one, never a partial one. Throws naming the path.
+// Written with io::atomic_write: a reader sees the old file or the new one, never a partial one.
+// Throws naming the path.
 void write_checked_file(const std::string& path, const char (&magic)[9], const std::vector<unsigned char>& payload);
 // Reads a file written by write_checked_file and returns its payload. Throws std::runtime_error
 // naming the file and the problem: missing, not this kind of file, truncated, checksum mismatch.
 std::vector<unsigned char> read_checked_file(const std::string& path, const char (&magic)[9]);
-
-// Writes a text file atomically (temporary + rename).
-void write_text_file_atomically(const std::string& path, const std::string& text);
 
 }  // namespace goalbench::learner

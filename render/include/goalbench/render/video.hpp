@@ -14,8 +14,9 @@ struct VideoOptions {
   std::string preset = "veryfast";  // x264 speed preset
 };
 
-// Frames go to PATH.tmp; finish() completes the file and renames it to PATH, so a failure (or a
-// writer destroyed unfinished) leaves nothing under PATH, and the temporary is removed. The MP4
+// Frames go to a temporary beside PATH (io::AtomicFile); finish() completes the file and renames it
+// to PATH, so a failure (or a writer destroyed unfinished) leaves PATH as it was, and the temporary
+// is removed. The MP4
 // holds exactly the frames added, each 1/fps long: duration = frames / fps.
 class Mp4Writer {
  public:
