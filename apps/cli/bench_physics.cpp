@@ -12,10 +12,8 @@
 #include <chrono>
 #include <filesystem>
 #include <functional>
-#include <iomanip>
 #include <limits>
 #include <optional>
-#include <sstream>
 #include <system_error>
 
 namespace goalbench::cli {
@@ -78,12 +76,6 @@ struct Row {
   double ours = 0.0;
   std::optional<double> reference;
 };
-
-std::string fixed(double v, int decimals) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(decimals) << v;
-  return s.str();
-}
 
 }  // namespace
 

@@ -8,8 +8,6 @@
 
 #include <chrono>
 #include <filesystem>
-#include <iomanip>
-#include <sstream>
 #include <ctime>
 #include <unistd.h>
 
@@ -37,12 +35,6 @@ double process_cpu_seconds() {
 struct Measured {
   double fps = 0.0, cpu_ms = 0.0;
 };
-
-std::string fixed(double v, int decimals) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(decimals) << v;
-  return s.str();
-}
 
 // Frames of random-action episodes (states change as in a real video); only restoring the
 // recorded states and drawing (and encoding) are timed, not the physics.

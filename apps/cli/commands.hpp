@@ -19,6 +19,9 @@ namespace goalbench::cli {
 
 // Prints rows as columns: the first left-aligned, the others right-aligned, two spaces apart.
 void print_aligned(std::ostream& out, const std::vector<std::vector<std::string>>& rows);
+// V with `decimals` digits after the point (std::fixed); "-", the tables' mark for no number, for
+// an infinity or NaN.
+std::string fixed(double v, int decimals);
 
 // A command line that parsed but makes no sense (exit code 2, like CLI11's own parse errors).
 class UsageError : public std::runtime_error {

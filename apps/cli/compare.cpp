@@ -334,13 +334,6 @@ nlohmann::ordered_json to_json(const std::vector<TaskResult>& results, const std
   return j;
 }
 
-std::string fixed(double v, int decimals) {
-  if (!std::isfinite(v)) return "-";
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(decimals) << v;
-  return s.str();
-}
-
 // Distances in metres: 0 exactly prints as 0, the rest with four significant digits.
 std::string metres(double v) {
   if (v == 0.0) return "0";

@@ -1,7 +1,9 @@
 #include "commands.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <iomanip>
+#include <sstream>
 
 namespace goalbench::cli {
 
@@ -22,6 +24,13 @@ void print_aligned(std::ostream& out, const std::vector<std::vector<std::string>
     out << '\n';
   }
   out.flags(flags);
+}
+
+std::string fixed(double v, int decimals) {
+  if (!std::isfinite(v)) return "-";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(decimals) << v;
+  return s.str();
 }
 
 }  // namespace goalbench::cli

@@ -22,12 +22,6 @@ namespace {
 
 bool is_terminal(const std::ostream& stream) { return &stream == &std::cerr && ::isatty(STDERR_FILENO); }
 
-std::string fixed(double v, int digits) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << v;
-  return s.str();
-}
-
 // Writes RUN/videos/eval_<steps>.mp4 at the first evaluation past each multiple of `every` steps:
 // one episode of the current deterministic policy from the first evaluation seed.
 class EvaluationVideos {
