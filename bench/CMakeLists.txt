@@ -1,17 +1,18 @@
 # ---- goalbench_reference --------------------------------------------------------------------
 # The Gymnasium-Robotics Fetch and Shadow-hand tasks on their original MJCF models in MuJoCo
 # (Debian libmujoco 2.2.2), with the Python env's logic in C++: the reference for `goalbench bench
-# physics` and the parity tests. MuJoCo stays private; the public header only needs Eigen.
+# physics` and the parity tests. MuJoCo stays private; the public headers need Eigen and the
+# Fetch tasks' parameters (goalbench/tasks/fetch_params.hpp), which our tasks share.
 add_library(goalbench_reference
   reference/fetch_reference.cpp
   reference/hand_reference.cpp
   reference/mujoco_model.cpp)
 target_include_directories(goalbench_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(goalbench_reference SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
-# The tasks' rotations.hpp: gym's rotations.py, which the references and our tasks both port.
+# From the tasks also rotations.hpp: gym's rotations.py, which the references and our tasks both port.
 target_link_libraries(goalbench_reference
-  PUBLIC Eigen3::Eigen
-  PRIVATE goalbench_tasks ${MUJOCO_LIBRARY})
+  PUBLIC Eigen3::Eigen goalbench_tasks
+  PRIVATE ${MUJOCO_LIBRARY})
 target_compile_features(goalbench_reference PUBLIC cxx_std_20)
 # Default location of the reference-assets folder, for the apps (FetchReferenceConfig::reference_dir).
 target_compile_definitions(goalbench_reference

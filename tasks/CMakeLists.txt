@@ -4,6 +4,7 @@ add_library(goalbench_tasks
   src/registry.cpp
   src/policies.cpp
   fetch/fetch.cpp
+  fetch/fetch_params.cpp
   fetch/fetch_expert.cpp
   hand/hand.cpp
   hand/hand_expert.cpp

@@ -19,67 +19,23 @@ namespace goalbench::reference {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr int kEpisodeSteps = 50;
 
-// The four tasks: gym fetch/{reach,push,slide,pick_and_place}.py (tasks.md 3.1 and 3.6).
+// The four tasks: our tasks' parameters (gym fetch/{reach,push,slide,pick_and_place}.py, tasks.md
+// 3.1 and 3.6), each with its model.
 std::vector<FetchTaskParams> make_task_table() {
+  const std::pair<const char*, const char*> models[] = {{"FetchReach-v1", "reach.xml"},
+                                                        {"FetchPush-v1", "push.xml"},
+                                                        {"FetchSlide-v1", "slide.xml"},
+                                                        {"FetchPickAndPlace-v1", "pick_and_place.xml"}};
   std::vector<FetchTaskParams> t;
-  Eigen::Matrix<double, 7, 1> table_object;
-  table_object << 1.25, 0.53, 0.4, 1.0, 0.0, 0.0, 0.0;
-  Eigen::Matrix<double, 7, 1> slide_object;
-  slide_object << 1.7, 1.1, 0.41, 1.0, 0.0, 0.0, 0.0;
-
-  FetchTaskParams reach;
-  reach.name = "FetchReach-v1";
-  reach.model_file = "gymnasium-robotics/fetch/reach.xml";
-  reach.gripper_extra_height = 0.2;
-  reach.block_gripper = true;
-  reach.has_object = false;
-  reach.target_in_the_air = true;
-  reach.obj_range = 0.15;
-  reach.target_range = 0.15;
-  reach.base_slides = {0.4049, 0.48, 0.0};
-  t.push_back(reach);
-
-  FetchTaskParams push;
-  push.name = "FetchPush-v1";
-  push.model_file = "gymnasium-robotics/fetch/push.xml";
-  push.gripper_extra_height = 0.0;
-  push.block_gripper = true;
-  push.has_object = true;
-  push.target_in_the_air = false;
-  push.obj_range = 0.15;
-  push.target_range = 0.15;
-  push.base_slides = {0.405, 0.48, 0.0};
-  push.object_qpos = table_object;
-  t.push_back(push);
-
-  FetchTaskParams slide;
-  slide.name = "FetchSlide-v1";
-  slide.model_file = "gymnasium-robotics/fetch/slide.xml";
-  slide.gripper_extra_height = -0.02;
-  slide.block_gripper = true;
-  slide.has_object = true;
-  slide.target_in_the_air = false;
-  slide.target_offset = {0.4, 0.0, 0.0};
-  slide.obj_range = 0.1;
-  slide.target_range = 0.3;
-  slide.base_slides = {0.05, 0.48, 0.0};
-  slide.object_qpos = slide_object;
-  t.push_back(slide);
-
-  FetchTaskParams pnp;
-  pnp.name = "FetchPickAndPlace-v1";
-  pnp.model_file = "gymnasium-robotics/fetch/pick_and_place.xml";
-  pnp.gripper_extra_height = 0.2;
-  pnp.block_gripper = false;
-  pnp.has_object = true;
-  pnp.target_in_the_air = true;
-  pnp.obj_range = 0.15;
-  pnp.target_range = 0.15;
-  pnp.base_slides = {0.405, 0.48, 0.0};
-  pnp.object_qpos = table_object;
-  t.push_back(pnp);
+  for (const tasks::fetch::FetchParams& params : tasks::fetch::fetch_params()) {
+    FetchTaskParams p;
+    static_cast<tasks::fetch::FetchParams&>(p) = params;
+    for (const auto& [id, model] : models)
+      if (p.id == id) p.model_file = std::string("gymnasium-robotics/fetch/") + model;
+    if (p.model_file.empty()) throw std::logic_error("FetchReference: no model for " + p.id);
+    t.push_back(std::move(p));
+  }
   return t;
 }
 
@@ -129,7 +85,7 @@ struct FetchReference::Impl {
   detail::SavedState initial;
 
   [[noreturn]] void fail(const std::string& what) const {
-    throw std::runtime_error("FetchReference(" + params->name + ", '" + model_path.string() +
+    throw std::runtime_error("FetchReference(" + params->id + ", '" + model_path.string() +
                              "'): " + what);
   }
 
@@ -228,17 +184,23 @@ FetchReference::FetchReference(const FetchReferenceConfig& config) : impl_(std::
   if (s.welds.empty()) s.fail("no mocap weld");
 
   // _env_setup.
-  s.set_joint_qpos("robot0:slide0", &p.base_slides[0], 1);
-  s.set_joint_qpos("robot0:slide1", &p.base_slides[1], 1);
-  s.set_joint_qpos("robot0:slide2", &p.base_slides[2], 1);
-  if (p.has_object) s.set_joint_qpos("object0:joint", p.object_qpos.data(), 7);
+  const double slides[3] = {p.base_slide_x, tasks::fetch::kBaseSlideY, 0.0};
+  s.set_joint_qpos("robot0:slide0", &slides[0], 1);
+  s.set_joint_qpos("robot0:slide1", &slides[1], 1);
+  s.set_joint_qpos("robot0:slide2", &slides[2], 1);
+  if (p.has_object) {
+    Eigen::Matrix<double, 7, 1> object_qpos;  // upright at its start
+    object_qpos << p.object_start, 1.0, 0.0, 0.0, 0.0;
+    s.set_joint_qpos("object0:joint", object_qpos.data(), 7);
+  }
   s.reset_mocap_welds();                     // includes mj_forward
   mj_forward(s.model.get(), s.data.get());  // _env_setup's own forward
 
   const Eigen::Vector3d target =
-      Eigen::Vector3d(-0.498, 0.005, -0.431 + p.gripper_extra_height) + s.site_pos(s.grip_site);
+      (tasks::fetch::kSettleOffset + Eigen::Vector3d(0.0, 0.0, p.gripper_extra_height)) + s.site_pos(s.grip_site);
   std::copy(target.data(), target.data() + 3, s.data->mocap_pos + 3 * s.mocap_id);
-  const mjtNum rotation[4] = {1.0, 0.0, 1.0, 0.0};
+  const Eigen::Quaterniond& down = tasks::fetch::kGripperDown;
+  const mjtNum rotation[4] = {down.w(), down.x(), down.y(), down.z()};
   std::copy(rotation, rotation + 4, s.data->mocap_quat + 4 * s.mocap_id);
   s.physics_steps(10 * kSubsteps);
 
@@ -255,7 +217,7 @@ FetchReference& FetchReference::operator=(FetchReference&&) noexcept = default;
 void FetchReference::reset(const Eigen::Vector3d* object_xy_or_null) {
   Impl& s = *impl_;
   if (object_xy_or_null && !s.params->has_object)
-    throw std::logic_error("FetchReference::reset: " + s.params->name + " has no object to place");
+    throw std::logic_error("FetchReference::reset: " + s.params->id + " has no object to place");
   s.initial.restore(s.data.get());
   if (object_xy_or_null) {
     s.data->qpos[s.object_qposadr + 0] = (*object_xy_or_null)[0];
@@ -286,8 +248,8 @@ void FetchReference::step(const Eigen::Vector4d& action) {
   mjtNum* mp = d->mocap_pos + 3 * s.mocap_id;
   mjtNum* mq = d->mocap_quat + 4 * s.mocap_id;
   for (int k = 0; k < 3; ++k) mp[k] += a[k] * kActionScale;
-  mq[0] += 1.0;
-  mq[2] += 1.0;
+  mq[0] += tasks::fetch::kGripperDown.w();  // its x and z are 0
+  mq[2] += tasks::fetch::kGripperDown.y();
 
   s.physics_steps(kSubsteps);
 
@@ -381,7 +343,7 @@ Eigen::Vector3d FetchReference::achieved_goal() const {
 Eigen::Vector3d FetchReference::initial_gripper_xpos() const { return impl_->initial_gripper_xpos; }
 double FetchReference::height_offset() const { return impl_->height_offset; }
 const FetchTaskParams& FetchReference::params() const { return *impl_->params; }
-const std::string& FetchReference::task() const { return impl_->params->name; }
+const std::string& FetchReference::task() const { return impl_->params->id; }
 const std::filesystem::path& FetchReference::model_path() const { return impl_->model_path; }
 
 int FetchReference::nq() const { return impl_->model->nq; }
@@ -421,7 +383,7 @@ double reference_env_steps_per_second(const FetchReferenceConfig& config, int st
   double checksum = 0.0;  // keeps the observations from being optimised away
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < steps; ++i) {
-    if (i % kEpisodeSteps == 0) {
+    if (i % tasks::fetch::kEpisodeSteps == 0) {
       if (has_object) {
         const Eigen::Vector3d xy = env.sample_object_position(uniform01);
         env.reset(&xy);

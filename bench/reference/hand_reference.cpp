@@ -47,7 +47,7 @@ std::vector<HandTaskParams> make_task_table() {
   std::vector<HandTaskParams> t;
 
   HandTaskParams reach;
-  reach.name = "HandReach-v0";
+  reach.id = "HandReach-v0";
   reach.model_file = "gymnasium-robotics/hand/reach.xml";
   reach.reach = true;
   reach.randomize_initial_position = false;
@@ -60,7 +60,7 @@ std::vector<HandTaskParams> make_task_table() {
   range << -0.04, 0.04, -0.06, 0.02, 0.0, 0.06;
   auto manipulate = [&](const char* name, const char* object, P position, R rotation) {
     HandTaskParams p;
-    p.name = name;
+    p.id = name;
     p.model_file = std::string("gymnasium-robotics/hand/manipulate_") + object + ".xml";
     p.reach = false;
     p.target_position = position;
@@ -141,7 +141,7 @@ struct HandReference::Impl {
   int last_reset_attempts = 0;
 
   [[noreturn]] void fail(const std::string& what) const {
-    throw std::runtime_error("HandReference(" + params->name + ", '" + model_path.string() + "'): " + what);
+    throw std::runtime_error("HandReference(" + params->id + ", '" + model_path.string() + "'): " + what);
   }
 
   int require_id(mjtObj type, const char* name, const char* kind) const {
@@ -430,7 +430,7 @@ int HandReference::last_reset_attempts() const { return impl_->last_reset_attemp
 int HandReference::mujoco_warnings() const { return impl_->warnings_total; }
 
 const HandTaskParams& HandReference::params() const { return *impl_->params; }
-const std::string& HandReference::task() const { return impl_->params->name; }
+const std::string& HandReference::task() const { return impl_->params->id; }
 const std::filesystem::path& HandReference::model_path() const { return impl_->model_path; }
 int HandReference::nq() const { return impl_->model->nq; }
 int HandReference::nv() const { return impl_->model->nv; }

@@ -61,11 +61,11 @@ struct SavedState {
   void restore(mjData* data) const;
 };
 
-// A reference's table of task parameters (each with a `name`): the names, and one by name.
+// A reference's table of task parameters (each with an `id`): the ids, and one by id.
 template <class Params>
 std::vector<std::string> task_names(const std::vector<Params>& table) {
   std::vector<std::string> names;
-  for (const Params& p : table) names.push_back(p.name);
+  for (const Params& p : table) names.push_back(p.id);
   return names;
 }
 
@@ -73,10 +73,10 @@ std::vector<std::string> task_names(const std::vector<Params>& table) {
 template <class Params>
 const Params& find_task(const std::vector<Params>& table, std::string_view task, const char* family) {
   for (const Params& p : table)
-    if (p.name == task) return p;
+    if (p.id == task) return p;
   std::ostringstream msg;
   msg << "unknown " << family << " reference task '" << task << "' (known:";
-  for (const Params& p : table) msg << ' ' << p.name;
+  for (const Params& p : table) msg << ' ' << p.id;
   msg << ')';
   throw std::invalid_argument(msg.str());
 }

@@ -18,18 +18,9 @@ using physics::Vec3;
 
 namespace {
 
-constexpr double kTimestep = 0.002;
-constexpr int kSubsteps = 20;
-constexpr double kControlDt = kTimestep * kSubsteps;  // velocities are observed per control step
-constexpr double kActionScale = 0.05;                 // metres of gripper target motion per unit action
-constexpr double kThreshold = 0.05;
-constexpr int kEpisodeSteps = 50;
-// The reference places its base body at (0.2869, 0.2641, 0) plus the slide joints (slide1 = 0.48).
-const Vec3 kBaseOffset(0.2869, 0.2641 + 0.48, 0.0);
-// The settling procedure moves the gripper target here from the grip frame at q = 0.
-const Vec3 kSettleOffset(-0.498, 0.005, -0.431);
-// The reference pulls the gripper towards this orientation every step (added, then normalised).
-const Quat kGripperDown(1.0, 0.0, 1.0, 0.0);
+// The reference places its base body at (0.2869, 0.2641, 0) plus the slide joints (slide0 is the
+// task's base_slide_x).
+const Vec3 kBaseOffset(0.2869, 0.2641 + kBaseSlideY, 0.0);
 
 const physics::Articulation& fetch_robot() {
   static const physics::Articulation robot = robots::load_urdf(robots::asset_dir() / "robots/fetch/fetch.urdf");
@@ -49,47 +40,34 @@ Shape make_shape(ShapeType type, const Vec3& size, const physics::Material& mate
 
 Vector to_vector(const Vec3& v) { return Vector(v); }
 
+FetchConfig config_of(std::string_view id, std::string details) {
+  FetchConfig c;
+  static_cast<FetchParams&>(c) = fetch_params(id);
+  c.details = std::move(details);
+  return c;
+}
+
 }  // namespace
 
 FetchConfig reach_config() {
-  FetchConfig c;
-  c.id = "FetchReach-v1";
-  c.details = "Fetch arm: move the gripper to a goal in the air (Gymnasium-Robotics FetchReach-v1)";
-  c.has_object = false;
-  c.target_in_the_air = true;
-  c.gripper_extra_height = 0.2;
-  c.base_slide_x = 0.4049;
-  return c;
+  return config_of("FetchReach-v1", "Fetch arm: move the gripper to a goal in the air (Gymnasium-Robotics FetchReach-v1)");
 }
 
 FetchConfig push_config() {
-  FetchConfig c;
-  c.id = "FetchPush-v1";
-  c.details = "Fetch arm, gripper blocked: push a 5 cm block to a goal on the table (FetchPush-v1)";
-  return c;
+  return config_of("FetchPush-v1", "Fetch arm, gripper blocked: push a 5 cm block to a goal on the table (FetchPush-v1)");
 }
 
 FetchConfig slide_config() {
-  FetchConfig c;
-  c.id = "FetchSlide-v1";
-  c.details = "Fetch arm, gripper blocked: strike a puck to a goal out of reach on a low-friction table (FetchSlide-v1)";
+  FetchConfig c = config_of(
+      "FetchSlide-v1", "Fetch arm, gripper blocked: strike a puck to a goal out of reach on a low-friction table (FetchSlide-v1)");
   c.puck = true;
-  c.gripper_extra_height = -0.02;
-  c.obj_range = 0.1;
-  c.target_range = 0.3;
-  c.target_offset = Vec3(0.4, 0.0, 0.0);
-  c.base_slide_x = 0.05;
   return c;
 }
 
 FetchConfig pick_and_place_config() {
-  FetchConfig c;
-  c.id = "FetchPickAndPlace-v1";
-  c.details = "Fetch arm with fingers: carry a 5 cm block to a goal on the table or up to 45 cm above it (FetchPickAndPlace-v1)";
-  c.block_gripper = false;
-  c.target_in_the_air = true;
-  c.gripper_extra_height = 0.2;
-  return c;
+  return config_of("FetchPickAndPlace-v1",
+                   "Fetch arm with fingers: carry a 5 cm block to a goal on the table or up to 45 cm above it "
+                   "(FetchPickAndPlace-v1)");
 }
 
 namespace {
@@ -117,7 +95,7 @@ TaskSpec make_spec(const FetchConfig& c) {
   s.action_dim = 4;
   s.max_episode_steps = kEpisodeSteps;
   s.substeps = kSubsteps;
-  s.distance_threshold = kThreshold;
+  s.distance_threshold = kDistanceThreshold;
   s.terminate_on_success = false;
   s.details = c.details;
   return s;
@@ -194,12 +172,12 @@ physics::Scene FetchEnv::build_scene() const {
       object.inertial.inertia = Vec3(mass * (3 * r * r + 4 * h * h) / 12, mass * (3 * r * r + 4 * h * h) / 12,
                                      mass * r * r / 2)
                                     .asDiagonal();
-      object.pose.position = Vec3(1.7, 1.1, 0.4 + h);
+      object.pose.position = Vec3(config_.object_start.x(), config_.object_start.y(), 0.4 + h);
     } else {
       const double a = 0.025;
       object.collision.push_back(make_shape(ShapeType::Box, Vec3(a, a, a), plain, object_rgba, "object0"));
       object.inertial.inertia = physics::Mat3::Identity() * (mass * (2 * a) * (2 * a) / 6);
-      object.pose.position = Vec3(1.25, 0.53, 0.4 + a);
+      object.pose.position = Vec3(config_.object_start.x(), config_.object_start.y(), 0.4 + a);
     }
     object.visual = object.collision;
     object.linear_damping = 0.01;
@@ -258,7 +236,7 @@ void FetchEnv::initialize_episode(Rng& rng) {
   const Eigen::Vector2d start = initial_gripper_.head<2>();
   std::uniform_real_distribution<double> offset(-config_.obj_range, config_.obj_range);
   Eigen::Vector2d xy = start;
-  while ((xy - start).norm() < 0.1) xy = start + Eigen::Vector2d(offset(rng), offset(rng));
+  while ((xy - start).norm() < kObjectMinDistance) xy = start + Eigen::Vector2d(offset(rng), offset(rng));
   const FrameRef object = FrameRef::of_body(object_);
   Pose pose = world().frame_pose(object);
   pose.position.head<2>() = xy;
@@ -273,7 +251,8 @@ Vector FetchEnv::sample_goal(Rng& rng) const {
   goal += config_.target_offset;
   goal.z() = height_offset_;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  if (config_.target_in_the_air && unit(rng) < 0.5) goal.z() += std::uniform_real_distribution<double>(0.0, 0.45)(rng);
+  if (config_.target_in_the_air && unit(rng) < 0.5)
+    goal.z() += std::uniform_real_distribution<double>(0.0, kTargetMaxHeight)(rng);
   return to_vector(goal);
 }
 

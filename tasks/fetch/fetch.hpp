@@ -3,23 +3,16 @@
 #pragma once
 
 #include "goalbench/tasks/env.hpp"
+#include "goalbench/tasks/fetch_params.hpp"
 
 #include <string>
 
 namespace goalbench::tasks::fetch {
 
-struct FetchConfig {
-  std::string id;
+// gym's parameters of the task (shared with the MuJoCo reference), and how we build it.
+struct FetchConfig : FetchParams {
   std::string details;  // what the task asks, for `goalbench list --details`
-  bool has_object = true;
-  bool block_gripper = true;
-  bool target_in_the_air = false;
-  bool puck = false;                  // Slide: a cylinder on a long low-friction table
-  double gripper_extra_height = 0.0;
-  double obj_range = 0.15;
-  double target_range = 0.15;
-  physics::Vec3 target_offset = physics::Vec3::Zero();
-  double base_slide_x = 0.405;        // the reference's robot0:slide0
+  bool puck = false;    // Slide: a cylinder on a long low-friction table
 };
 
 FetchConfig reach_config();

@@ -1,5 +1,7 @@
 #include "fetch_expert.hpp"
 
+#include "goalbench/tasks/fetch_params.hpp"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -12,8 +14,6 @@ namespace {
 using Eigen::Vector2d;
 using Eigen::Vector3d;
 
-constexpr double kStep = 0.05;  // metres of target motion per unit action
-
 // Observation layout (tasks.md §3.4): grip position, then (object tasks) object position.
 Vector3d grip_of(const Observation& o) { return o.observation.head<3>(); }
 Vector3d object_of(const Observation& o) { return o.observation.segment<3>(3); }
@@ -21,7 +21,7 @@ Vector3d object_of(const Observation& o) { return o.observation.segment<3>(3); }
 // An action that moves the gripper towards `target`, at most one full step per axis.
 Vector toward(const Vector3d& grip, const Vector3d& target, double gripper, double gain = 1.5) {
   Vector a(4);
-  a.head<3>() = ((target - grip) / kStep * gain).cwiseMax(-1.0).cwiseMin(1.0);
+  a.head<3>() = ((target - grip) / kActionScale * gain).cwiseMax(-1.0).cwiseMin(1.0);
   a[3] = gripper;
   return a;
 }
@@ -219,8 +219,7 @@ class SlideExpert final : public Policy {
   static constexpr double kDeceleration = 1.0;  // m/s^2 along an axis: friction 0.1 on the puck, as measured
   static constexpr double kKick = 0.9;          // puck speed (m/s) per unit of strike action, on Bullet
   static constexpr int kStrikeSteps = 12;
-  static constexpr double kControlDt = 0.04;  // observed velocities are per control step
-  static constexpr double kTargetSpeed = kStep / kControlDt;  // m/s of the gripper's target per unit action
+  static constexpr double kTargetSpeed = kActionScale / kControlDt;  // m/s of the gripper's target per unit action
   static constexpr double kPushMargin = 1.05;  // the top-up aims a little above the needed speed
   Phase phase_ = Phase::Approach;
   Vector2d dir_ = Vector2d::UnitX();

@@ -126,6 +126,35 @@ TEST(Fetch, GoalDistributionsHaveTheReferenceRanges) {
   }
 }
 
+// One table of gym's parameters serves our tasks and the reference: each task's config and the
+// reference's parameters are that table's row.
+TEST(Fetch, TasksAndReferenceShareTheParameterTable) {
+  for (const fetch::FetchConfig& c :
+       {fetch::reach_config(), fetch::push_config(), fetch::slide_config(), fetch::pick_and_place_config()}) {
+    const fetch::FetchParams& row = fetch::fetch_params(c.id);
+    const fetch::FetchParams& reference = reference::fetch_task_params(c.id);
+    for (const fetch::FetchParams* p : {static_cast<const fetch::FetchParams*>(&c), &reference}) {
+      EXPECT_EQ(p->has_object, row.has_object) << c.id;
+      EXPECT_EQ(p->block_gripper, row.block_gripper) << c.id;
+      EXPECT_EQ(p->target_in_the_air, row.target_in_the_air) << c.id;
+      EXPECT_EQ(p->gripper_extra_height, row.gripper_extra_height) << c.id;
+      EXPECT_EQ(p->obj_range, row.obj_range) << c.id;
+      EXPECT_EQ(p->target_range, row.target_range) << c.id;
+      EXPECT_EQ(p->target_offset, row.target_offset) << c.id;
+      EXPECT_EQ(p->base_slide_x, row.base_slide_x) << c.id;
+      EXPECT_EQ(p->object_start, row.object_start) << c.id;
+    }
+  }
+  EXPECT_EQ(fetch::fetch_params().size(), 4u);
+  try {
+    fetch::fetch_params("FetchFly-v1");
+    ADD_FAILURE() << "no exception for an unknown id";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'FetchFly-v1'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("FetchPickAndPlace-v1"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Fetch, PickAndPlaceFingersOpenAndClose) {
   auto env = make_env("FetchPickAndPlace-v1");
   Observation o = env->reset(0);

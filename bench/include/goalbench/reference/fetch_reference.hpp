@@ -39,6 +39,8 @@
 // starting point (last-bit differences).
 #pragma once
 
+#include "goalbench/tasks/fetch_params.hpp"
+
 #include <Eigen/Core>
 
 #include <filesystem>
@@ -49,21 +51,10 @@
 
 namespace goalbench::reference {
 
-// The fixed parameters of one Fetch task, as in the gym task classes (fetch/{reach,push,slide,
-// pick_and_place}.py) and tasks.md 3.6.
-struct FetchTaskParams {
-  std::string name;        // "FetchPush-v1", ...
+// The fixed parameters of one Fetch task: the gym task classes' (fetch/{reach,push,slide,
+// pick_and_place}.py, tasks.md 3.6), which our tasks share, and the task's model.
+struct FetchTaskParams : tasks::fetch::FetchParams {
   std::string model_file;  // relative to the reference-assets folder
-  double gripper_extra_height = 0.0;
-  bool block_gripper = true;
-  bool has_object = false;
-  bool target_in_the_air = false;
-  Eigen::Vector3d target_offset = Eigen::Vector3d::Zero();
-  double obj_range = 0.15;
-  double target_range = 0.15;
-  double distance_threshold = 0.05;
-  Eigen::Vector3d base_slides = Eigen::Vector3d::Zero();  // robot0:slide0, slide1, slide2
-  Eigen::Matrix<double, 7, 1> object_qpos = Eigen::Matrix<double, 7, 1>::Zero();  // has_object
 };
 
 // "FetchReach-v1", "FetchPush-v1", "FetchSlide-v1", "FetchPickAndPlace-v1".
@@ -80,8 +71,8 @@ struct FetchReferenceConfig {
 // Not thread-safe; distinct objects may be used from distinct threads.
 class FetchReference {
  public:
-  static constexpr int kSubsteps = 20;          // mj_step per env step (n_substeps)
-  static constexpr double kActionScale = 0.05;  // metres of mocap displacement per unit action
+  static constexpr int kSubsteps = tasks::fetch::kSubsteps;          // mj_step per env step (n_substeps)
+  static constexpr double kActionScale = tasks::fetch::kActionScale;  // metres of mocap displacement per unit action
 
   // Throws std::invalid_argument for an unknown task, std::runtime_error naming the file (and
   // MuJoCo's error text) if the model does not exist or does not load, or lacks a name the env uses.
@@ -103,13 +94,13 @@ class FetchReference {
   void step(const Eigen::Vector4d& action);
 
   // Draws an object xy the way gym's _reset_sim does: initial gripper xy + U(-obj_range,
-  // obj_range)^2, redrawn while closer than 0.1 m to the initial gripper xy. The returned z is
-  // the initial state's object z. `uniform01` must return numbers in [0, 1).
+  // obj_range)^2, redrawn while closer than kObjectMinDistance (0.1 m) to the initial gripper xy.
+  // The returned z is the initial state's object z. `uniform01` must return numbers in [0, 1).
   template <class Uniform01>
   Eigen::Vector3d sample_object_position(Uniform01&& uniform01) const {
     const Eigen::Vector2d g = initial_gripper_xpos().head<2>();
     Eigen::Vector2d xy = g;
-    while ((xy - g).norm() < 0.1) {
+    while ((xy - g).norm() < tasks::fetch::kObjectMinDistance) {
       const double r = params().obj_range;
       xy = g + Eigen::Vector2d(-r + 2.0 * r * uniform01(), -r + 2.0 * r * uniform01());
     }

@@ -82,7 +82,7 @@ enum class HandTargetRotation { kIgnore, kFixed, kXyz, kZ, kParallel };
 // The fixed parameters of one hand task, as in gym's registrations (gym/envs/__init__.py) and
 // task classes (hand/reach.py, hand/manipulate.py); tasks.md 5.2 and 5.3.
 struct HandTaskParams {
-  std::string name;        // "HandReach-v0", "HandManipulateBlock-v0", ...
+  std::string id;          // "HandReach-v0", "HandManipulateBlock-v0", ...
   std::string model_file;  // relative to the reference-assets folder
   bool reach = false;      // HandReach (no object) or a manipulate task
   HandTargetPosition target_position = HandTargetPosition::kIgnore;  // manipulate only
