@@ -88,9 +88,7 @@ double default_frame_rate(const tasks::Env& env) {
 }
 
 void render_env_frame(Renderer& renderer, const tasks::Env& env, const physics::Camera& camera, Image& out) {
-  std::vector<Marker> markers;
-  for (const tasks::GoalMarker& g : env.goal_markers()) markers.push_back({g.pose, g.shape});
-  renderer.render(env.world(), camera, markers, out);
+  renderer.render(env.world(), camera, env.goal_markers(), out);
 }
 
 std::vector<EpisodeSummary> render_episodes(tasks::Env& env, tasks::Policy& policy, Renderer& renderer,

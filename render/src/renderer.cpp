@@ -361,14 +361,15 @@ Renderer::~Renderer() {
   }
 }
 
-Image Renderer::render(const physics::World& world, const physics::Camera& camera, std::span<const Marker> markers) {
+Image Renderer::render(const physics::World& world, const physics::Camera& camera,
+                       std::span<const physics::Marker> markers) {
   Image image;
   render(world, camera, markers, image);
   return image;
 }
 
-void Renderer::render(const physics::World& world, const physics::Camera& camera, std::span<const Marker> markers,
-                      Image& out) {
+void Renderer::render(const physics::World& world, const physics::Camera& camera,
+                      std::span<const physics::Marker> markers, Image& out) {
   if (!(camera.distance > 0) || !(camera.fovy > 0 && camera.fovy < 180))
     throw std::invalid_argument("render: camera '" + camera.name + "' needs distance > 0 and 0 < fovy < 180 (got " +
                                 std::to_string(camera.distance) + ", " + std::to_string(camera.fovy) + ")");
@@ -388,7 +389,7 @@ void Renderer::render(const physics::World& world, const physics::Camera& camera
     has_plane = has_plane || d.shape->type == ShapeType::Plane;
     if (d.shape->type != ShapeType::Plane) bounds.add(detail::shape_bounds(*d.shape, d.pose));
   }
-  for (const Marker& m : markers) {
+  for (const physics::Marker& m : markers) {
     const Pose pose = m.pose * m.shape.local;
     g.add_draw(m.shape, pose, view);
     bounds.add(detail::shape_bounds(m.shape, pose));

@@ -262,15 +262,15 @@ Vector HandReachEnv::achieved_goal() const {
   return g;
 }
 
-std::vector<GoalMarker> HandReachEnv::goal_markers() const {
+std::vector<physics::Marker> HandReachEnv::goal_markers() const {
   // The reference's target sites: 5 mm spheres, red, green, blue, yellow, magenta.
   static const std::array<std::array<float, 4>, kTips> colours = {
       {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}, {1, 1, 0, 1}, {1, 0, 1, 1}}};
   const Vector& g = desired_goal();
-  std::vector<GoalMarker> markers;
+  std::vector<physics::Marker> markers;
   if (g.size() != spec().goal_dim) return markers;
   for (int i = 0; i < kTips; ++i) {
-    GoalMarker m;
+    physics::Marker m;
     m.pose.position = g.segment<3>(3 * i);
     m.shape.type = ShapeType::Sphere;
     m.shape.size = Vec3(0.005, 0, 0);
@@ -490,10 +490,10 @@ void HandManipulateEnv::restore_task_state(const std::vector<double>& s) {
   start_position_ = Vec3(s[4], s[5], s[6]);
 }
 
-std::vector<GoalMarker> HandManipulateEnv::goal_markers() const {
+std::vector<physics::Marker> HandManipulateEnv::goal_markers() const {
   const Vector& g = desired_goal();
   if (g.size() != spec().goal_dim) return {};
-  GoalMarker m;
+  physics::Marker m;
   m.pose.position = g.head<3>();
   // As the reference draws it: beside the object when only the rotation counts.
   if (config_.goal.target_position == TargetPosition::Ignore) m.pose.position.x() += 0.15;

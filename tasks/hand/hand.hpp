@@ -63,7 +63,7 @@ class HandReachEnv final : public HandEnv {
   explicit HandReachEnv(const EnvOptions& options, Control control = Control::Absolute);
 
   Vector sample_goal(Rng& rng) const override;
-  std::vector<GoalMarker> goal_markers() const override;
+  std::vector<physics::Marker> goal_markers() const override;
   // The tips' positions at the initial pose: the goal's "stay" part and its 10% "go back" goal.
   const std::array<physics::Vec3, kTips>& initial_tips() const { return initial_tips_; }
 
@@ -102,7 +102,7 @@ class HandManipulateEnv final : public HandEnv {
 
   Vector sample_goal(Rng& rng) const override;
   Vector goal_distance(const GoalBatch& achieved, const GoalBatch& desired) const override;
-  std::vector<GoalMarker> goal_markers() const override;
+  std::vector<physics::Marker> goal_markers() const override;
   const ManipulateConfig& config() const { return config_; }
   // The object's quaternion (w, x, y, z), continuous in time as MuJoCo's free joint keeps it: after
   // a full turn it has the opposite sign, which the reference's rotation distance sees.

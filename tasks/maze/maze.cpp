@@ -248,8 +248,8 @@ void MazeEnv::restore_task_state(const std::vector<double>& state) {
   position_ = Vector2d(state[0], state[1]);
 }
 
-std::vector<GoalMarker> MazeEnv::goal_markers() const {
-  GoalMarker marker;
+std::vector<physics::Marker> MazeEnv::goal_markers() const {
+  physics::Marker marker;
   marker.pose.position = physics::Vec3(desired_goal()[0], desired_goal()[1], 0.0);
   marker.shape.type = physics::ShapeType::Cylinder;
   marker.shape.size = physics::Vec3(kThreshold, 0.002, 0.0);

@@ -49,7 +49,7 @@ class MazeEnv final : public Env {
 
   Vector sample_goal(Rng& rng) const override;
   // A translucent disc of the threshold's radius in the maze plane.
-  std::vector<GoalMarker> goal_markers() const override;
+  std::vector<physics::Marker> goal_markers() const override;
   const MazeLayout& layout() const { return layout_; }
   const Eigen::Vector2d& position() const { return position_; }
   // Whether the particle may be at x: no wall contains it (the Bullet query the rule uses).

@@ -403,11 +403,11 @@ Vector PandaEnv::achieved_goal() const {
   }
 }
 
-std::vector<GoalMarker> PandaEnv::goal_markers() const {
+std::vector<physics::Marker> PandaEnv::goal_markers() const {
   const Vector& g = desired_goal();
   if (g.size() != spec().goal_dim) return {};
   auto ghost = [](ShapeType type, const Vec3& size, const Pose& pose, const std::string& name) {
-    GoalMarker m;
+    physics::Marker m;
     m.pose = pose;
     m.shape.type = type;
     m.shape.size = size;

@@ -41,7 +41,7 @@ class PandaEnv final : public Env {
   Vector goal_distance(const GoalBatch& achieved, const GoalBatch& desired) const override;
   // Reach: a sphere of 2 cm; Push, PickAndPlace: a ghost cube; Slide: a ghost puck; Flip: a ghost
   // cube in the goal orientation, drawn where the cube is; Stack: two ghost cubes.
-  std::vector<GoalMarker> goal_markers() const override;
+  std::vector<physics::Marker> goal_markers() const override;
 
   const PandaConfig& config() const { return config_; }
   physics::Vec3 ee_position() const;

@@ -73,9 +73,9 @@ void Env::set_goal(const Vector& goal) {
 
 Observation Env::observe() const { return {observation_vector(), achieved_goal(), goal_}; }
 
-std::vector<GoalMarker> Env::goal_markers() const {
+std::vector<physics::Marker> Env::goal_markers() const {
   if (goal_.size() != 3) return {};
-  GoalMarker marker;
+  physics::Marker marker;
   marker.pose.position = goal_;
   marker.shape.type = physics::ShapeType::Sphere;
   marker.shape.size = physics::Vec3(0.02, 0.0, 0.0);

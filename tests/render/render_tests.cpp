@@ -17,6 +17,7 @@
 namespace goalbench::render {
 namespace {
 
+using physics::Marker;
 using physics::Vec3;
 using testing::TempDir;
 

@@ -230,6 +230,13 @@ struct Camera {
   double fovy = 45.0;
 };
 
+// A shape drawn beside the scene's own, where a goal is (a translucent sphere, a ghost object):
+// tasks give them, renderers draw them; never part of physics, never collides.
+struct Marker {
+  Pose pose;    // in the world frame
+  Shape shape;  // in the marker's frame (shape.local composes after pose)
+};
+
 // MuJoCo's two friction cones. Pyramidal (its default, and the Gymnasium-Robotics models'): the
 // sliding friction lies in the square |f . t1| + |f . t2| <= mu N of the contact frame's tangent
 // axes, so a body sliding along a diagonal of them feels mu N / sqrt(2); elliptic: |f| <= mu N in

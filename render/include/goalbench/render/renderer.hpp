@@ -11,12 +11,6 @@
 
 namespace goalbench::render {
 
-// A shape drawn beside the scene's own (a goal marker, a ghost object); never part of physics.
-struct Marker {
-  physics::Pose pose;    // world frame
-  physics::Shape shape;  // in the marker's frame (shape.local composes after pose)
-};
-
 struct RendererOptions {
   int width = 640;
   int height = 480;
@@ -45,10 +39,10 @@ class Renderer {
   int height() const { return options_.height; }
 
   // Draws every visual shape of world.scene() (a link or body without visual shapes: its collision
-  // shapes) at the world's current poses, then the markers; translucent shapes (alpha < 1) last,
+  // shapes) at the world's current poses, then the markers (physics::Marker); translucent shapes (alpha < 1) last,
   // far to near, without shadows. Same world state and camera: the same image, byte for byte.
-  Image render(const physics::World& world, const physics::Camera& camera, std::span<const Marker> markers = {});
-  void render(const physics::World& world, const physics::Camera& camera, std::span<const Marker> markers,
+  Image render(const physics::World& world, const physics::Camera& camera, std::span<const physics::Marker> markers = {});
+  void render(const physics::World& world, const physics::Camera& camera, std::span<const physics::Marker> markers,
               Image& out);
 
  private:

@@ -45,12 +45,6 @@ struct TaskSpec {
   std::string details;                // one line for `goalbench list --details`
 };
 
-// Something drawn where the goal is (a translucent sphere, a ghost object); never collides.
-struct GoalMarker {
-  physics::Pose pose;   // in the world frame
-  physics::Shape shape; // in the marker's frame (shape.local composes after pose)
-};
-
 struct EnvOptions {
   std::string backend = "bullet";
   std::optional<bool> terminate_on_success;  // unset: the task's default
@@ -93,7 +87,7 @@ class Env {
   Observation observe() const;
   // What a renderer draws for the goal in force. The default: for a 3-D goal, a translucent red
   // sphere of radius 2 cm at the goal (the Fetch reference's target site); otherwise nothing.
-  virtual std::vector<GoalMarker> goal_markers() const;
+  virtual std::vector<physics::Marker> goal_markers() const;
   int elapsed_steps() const { return elapsed_; }
   bool terminate_on_success() const { return terminate_on_success_; }
   void set_terminate_on_success(bool on) { terminate_on_success_ = on; }
