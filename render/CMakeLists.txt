@@ -18,6 +18,7 @@ add_library(goalbench_render
   src/episode.cpp)
 target_include_directories(goalbench_render PUBLIC include)
 target_include_directories(goalbench_render SYSTEM PRIVATE ${STB_EASY_FONT_DIR})
+# tasks stays public: episode.hpp's functions take a tasks::Env and a tasks::Policy.
 target_link_libraries(goalbench_render
   PUBLIC goalbench_physics goalbench_tasks
   PRIVATE goalbench_io PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG Threads::Threads)
