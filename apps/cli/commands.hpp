@@ -19,6 +19,9 @@ namespace goalbench::cli {
 
 // Prints rows as columns: the first left-aligned, the others right-aligned, two spaces apart.
 void print_aligned(std::ostream& out, const std::vector<std::vector<std::string>>& rows);
+// V with `decimals` digits after the point (std::fixed); "-", the tables' mark for no number, for
+// an infinity or NaN.
+std::string fixed(double v, int decimals);
 
 // A command line that parsed but makes no sense (exit code 2, like CLI11's own parse errors).
 class UsageError : public std::runtime_error {
@@ -106,8 +109,9 @@ struct PlotOptions {
 };
 int run_plot(const PlotOptions& options, std::ostream& out, std::ostream& err);
 
-// Runs PYTHON scripts/<script_name> --out OUTPUT.tmp.EXT OPTIONS... INPUTS... (PYTHON: $GOALBENCH_PYTHON or
-// /usr/bin/python3, which has matplotlib), then renames the image to OUTPUT. Throws
+// Runs PYTHON scripts/<script_name> --out STEM.tmp.XXXXXXXX.EXT OPTIONS... INPUTS... (a temporary
+// beside OUTPUT, io::AtomicFile; PYTHON: $GOALBENCH_PYTHON or /usr/bin/python3, which has
+// matplotlib), then renames the image to OUTPUT. Throws
 // std::runtime_error naming the command and why if it cannot run, fails or writes nothing; no
 // file is left under OUTPUT then. Returns what the script printed.
 std::string run_plot_script(const std::string& script_name, const std::filesystem::path& output,
