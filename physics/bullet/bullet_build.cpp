@@ -1,0 +1,231 @@
+// The Bullet backend's build of the description: articulations become btMultiBody trees (fixed
+// links merged into their moving parent), bodies become btRigidBody, joint damping, limits,
+// tendons and welds become solver rows (drive_constraints.hpp).
+#include "bullet_world_impl.hpp"
+
+#include <BulletCollision/CollisionShapes/btCompoundShape.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace goalbench::physics::bullet {
+namespace {
+
+// Revolute joints whose armature is large enough to carry their damping and dry friction
+// explicitly (c dt / a <= 0.2).
+bool folds_armature(const Joint& j, double dt) {
+  // The tolerance keeps models written at the bound (the Shadow hand: c dt = 0.2 a) on one side.
+  return j.type == JointType::Revolute && j.armature > 0 && j.damping * dt <= 0.2 * j.armature * (1 + 1e-9);
+}
+
+
+void BulletWorld::configure_object(btCollisionObject* o, const Material& m, FrameRef ref) {
+  // Torsional and rolling friction act only with the contact dimensions that carry them; with the
+  // max-combine, a contact gets them when either side has them (MuJoCo takes the larger condim).
+  o->setFriction(m.sliding_friction);
+  o->setSpinningFriction(m.contact_dims >= 4 ? m.torsional_friction : 0.0);
+  o->setRollingFriction(m.contact_dims >= 6 ? m.rolling_friction : 0.0);
+  o->setRestitution(m.restitution);
+  o->setActivationState(DISABLE_DEACTIVATION);
+  o->setUserIndex((ref.kind == FrameRef::Kind::Body ? (1 << 20) : 0) + ref.owner);
+  o->setUserIndex2(ref.link);
+  o->setCollisionFlags(o->getCollisionFlags() | btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);  // contact_added
+  collider_softness_[o] = m.softness;
+}
+
+void BulletWorld::build_articulation(int index) {
+  const Articulation& desc = scene_.articulations[index];
+  ArticulationData a;
+  const std::size_t n = desc.links.size();
+  a.owner.assign(n, -1);
+  a.in_owner.assign(n, Pose{});
+  // Fixed links merge into the nearest moving ancestor (or the base).
+  std::vector<int> bullet_of_owner_desc;  // Bullet link -> description link of the owner
+  for (std::size_t i = 1; i < n; ++i) {
+    const Link& l = desc.links[i];
+    if (l.joint.type == JointType::Fixed) {
+      a.owner[i] = a.owner[l.parent];
+      a.in_owner[i] = a.in_owner[l.parent] * l.joint.origin;
+    } else {
+      a.owner[i] = static_cast<int>(a.moving.size());
+      a.moving.push_back(static_cast<int>(i));
+    }
+  }
+  const int num_links = static_cast<int>(a.moving.size());
+  std::vector<Gathered> gathered(num_links + 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    Gathered& g = gathered[a.owner[i] + 1];
+    g.mass.add(desc.links[i].inertial, a.in_owner[i]);
+    g.add_shapes(desc.links[i].collision, a.in_owner[i]);
+  }
+  // A revolute joint's armature becomes inertia about its axis, on its link: the joint's own
+  // inertia gains exactly a (as in MuJoCo); ancestors whose axes are not parallel see some of it too.
+  // That keeps such joints out of the solver: with a >= dt c / 0.2 their damping is applied
+  // explicitly and stays stable.
+  for (std::size_t i = 1; i < n; ++i) {
+    const Joint& j = desc.links[i].joint;
+    if (!folds_armature(j, scene_.timestep)) continue;
+    const Vec3 axis = j.axis.normalized();  // in the link's own frame, which a moving link owns
+    gathered[a.owner[i] + 1].mass.inertia += j.armature * axis * axis.transpose();
+  }
+
+  a.principal.resize(num_links + 1);
+  std::vector<Vec3> moments(num_links + 1, Vec3::Zero());
+  for (int b = 0; b <= num_links; ++b) {
+    const bool base = b == 0;
+    if (base && desc.fixed_base) continue;  // a fixed base keeps its own frame and no mass
+    const std::string name = desc.name + " link '" + desc.links[base ? 0 : a.moving[b - 1]].name + "'";
+    if (gathered[b].mass.mass <= 0)
+      throw std::invalid_argument("bullet: " + name + ": a moving link needs a positive mass");
+    std::tie(a.principal[b], moments[b]) = gathered[b].mass.principal();
+  }
+
+  const double base_mass = desc.fixed_base ? 0.0 : gathered[0].mass.mass;
+  a.body = std::make_unique<btMultiBody>(num_links, base_mass, bt(moments[0]), desc.fixed_base, false);
+  a.body->setBaseWorldTransform(bt(desc.base_pose * a.principal[0]));
+  for (int b = 1; b <= num_links; ++b) {
+    const int li = a.moving[b - 1];
+    const Link& l = desc.links[li];
+    const int parent_bullet = a.owner[l.parent];
+    const Pose& parent_principal = a.principal[parent_bullet + 1];
+    const Pose& principal = a.principal[b];
+    const Pose joint_in_parent = a.in_owner[l.parent] * l.joint.origin;  // in the parent owner's frame
+    const Quat this_in_parent = parent_principal.orientation.conjugate() * joint_in_parent.orientation *
+                                principal.orientation;
+    const btQuaternion rot_parent_to_this = bt(this_in_parent.conjugate());
+    const btVector3 axis = bt(principal.orientation.conjugate() * l.joint.axis.normalized());
+    const btVector3 parent_com_to_pivot = bt(parent_principal.inverse().apply(joint_in_parent.position));
+    const btVector3 pivot_to_com = bt(principal.orientation.conjugate() * principal.position);
+    const double mass = gathered[b].mass.mass;
+    if (l.joint.type == JointType::Revolute)
+      a.body->setupRevolute(b - 1, mass, bt(moments[b]), parent_bullet, rot_parent_to_this, axis,
+                            parent_com_to_pivot, pivot_to_com, true);
+    else
+      a.body->setupPrismatic(b - 1, mass, bt(moments[b]), parent_bullet, rot_parent_to_this, axis,
+                             parent_com_to_pivot, pivot_to_com, true);
+  }
+  a.body->finalizeMultiDof();
+  a.body->setHasSelfCollision(desc.self_collision);
+  a.body->setCanSleep(false);
+  a.body->setLinearDamping(0);
+  a.body->setAngularDamping(0);
+  a.body->setMaxCoordinateVelocity(1e3);
+  a.body->setUseGyroTerm(true);
+  world_->addMultiBody(a.body.get());
+
+  for (int b = 0; b <= num_links; ++b) {
+    const int desc_link = b == 0 ? 0 : a.moving[b - 1];
+    const std::string name = desc.name + " link '" + desc.links[desc_link].name + "'";
+    btCollisionShape* shape = make_owner_shape(gathered[b], a.principal[b], name);
+    if (!shape) continue;
+    auto collider = std::make_unique<btMultiBodyLinkCollider>(a.body.get(), b - 1);
+    collider->setCollisionShape(shape);
+    configure_object(collider.get(), gathered[b].material, FrameRef::of_link(index, desc_link));
+    const bool is_static = b == 0 && desc.fixed_base;
+    const int group = is_static ? btBroadphaseProxy::StaticFilter : btBroadphaseProxy::DefaultFilter;
+    const int mask = is_static ? btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter
+                               : btBroadphaseProxy::AllFilter;
+    if (is_static) collider->setCollisionFlags(collider->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+    world_->addCollisionObject(collider.get(), group, mask);
+    if (b == 0)
+      a.body->setBaseCollider(collider.get());
+    else
+      a.body->getLink(b - 1).m_collider = collider.get();
+    a.colliders.push_back(std::move(collider));
+  }
+
+  if (a.colliders.empty())
+    throw std::invalid_argument("bullet: articulation '" + desc.name +
+                                "': needs at least one collision shape (Bullet solves joint rows per collision island)");
+  std::vector<JointDrivesConstraint::Joint> driven;
+  for (int b = 1; b <= num_links; ++b) {
+    const Joint& j = desc.links[a.moving[b - 1]].joint;
+    if (folds_armature(j, scene_.timestep)) {
+      if (j.damping > 0 || j.friction_loss > 0) {
+        const MassProperties& own = gathered[b].mass;  // in the link frame, the joint at its origin
+        const Vec3 axis = j.axis.normalized();
+        const double inertia = axis.dot(own.inertia * axis) + own.mass * axis.cross(own.com).squaredNorm();
+        explicit_passive_.push_back({index, b - 1, j.damping, j.friction_loss, inertia});
+      }
+      if (j.limits) driven.push_back({b - 1, 0.0, 0.0, 0.0, j.limits, j.limit_softness});
+    } else if (j.damping > 0 || j.armature > 0 || j.friction_loss > 0 || j.limits) {
+      driven.push_back({b - 1, j.damping, j.armature, j.friction_loss, j.limits, j.limit_softness});
+    }
+    a.body->setJointPos(b - 1, j.initial_position);
+  }
+  if (!driven.empty()) {
+    auto drives = std::make_unique<JointDrivesConstraint>(a.body.get(), std::move(driven));
+    world_->addMultiBodyConstraint(drives.get());
+    step_start_rows_.push_back(drives.get());
+    a.constraints.push_back(std::move(drives));
+  }
+  std::vector<TendonLimitsConstraint::Tendon> tendons;
+  for (const FixedTendon& t : scene_.tendons) {
+    if (t.articulation != index) continue;
+    TendonLimitsConstraint::Tendon tendon{{}, t.range, t.softness};
+    for (const FixedTendon::Term& term : t.terms) tendon.terms.emplace_back(a.owner[term.link], term.coef);
+    tendons.push_back(std::move(tendon));
+  }
+  if (!tendons.empty()) {
+    auto limits = std::make_unique<TendonLimitsConstraint>(a.body.get(), std::move(tendons));
+    world_->addMultiBodyConstraint(limits.get());
+    step_start_rows_.push_back(limits.get());
+    a.constraints.push_back(std::move(limits));
+  }
+  articulations_.push_back(std::move(a));
+  update_kinematics(index);
+}
+
+void BulletWorld::build_body(int index) {
+  const Body& desc = scene_.bodies[index];
+  Gathered g;
+  g.add_shapes(desc.collision, Pose{});
+  BodyData data;
+  Vec3 moments = Vec3::Zero();
+  double mass = 0;
+  if (!desc.is_static) {
+    g.mass.add(desc.inertial, Pose{});
+    std::tie(data.principal, moments) = g.mass.principal();
+    mass = g.mass.mass;
+  }
+  btCollisionShape* shape = make_owner_shape(g, data.principal, "body '" + desc.name + "'");
+  if (!shape) {
+    if (!desc.is_static) throw std::invalid_argument("bullet: body '" + desc.name + "': a moving body needs a collision shape");
+    shapes_.push_back(std::make_unique<btCompoundShape>());  // a static marker: nothing to touch
+    shape = shapes_.back().get();
+  }
+  btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, shape, bt(moments));
+  info.m_startWorldTransform = bt(desc.pose * data.principal);
+  data.body = std::make_unique<btRigidBody>(info);
+  configure_object(data.body.get(), g.material, FrameRef::of_body(index));
+  if (!desc.is_static) {
+    // Viscous damping c becomes Bullet's per-second velocity fraction: v *= (1 - d)^dt = exp(-c/m dt).
+    const double lin = 1 - std::exp(-desc.linear_damping / mass);
+    const double ang = 1 - std::exp(-desc.angular_damping / moments.mean());
+    data.body->setDamping(lin, ang);
+    data.body->setSleepingThresholds(0, 0);
+  }
+  world_->addRigidBody(data.body.get());
+  if (desc.collision.empty()) data.body->setCollisionFlags(data.body->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
+  bodies_.push_back(std::move(data));
+}
+
+void BulletWorld::build_welds() {
+  for (const TargetWeld& w : scene_.welds) {
+    ArticulationData& a = articulations_[w.articulation];
+    const int owner = a.owner[w.link];
+    const Pose link_in_bullet = a.principal[owner + 1].inverse() * a.in_owner[w.link] * w.link_offset;
+    auto weld = std::make_unique<SoftWeldConstraint>(a.body.get(), owner, bt(link_in_bullet.position),
+                                                     bt(link_in_bullet.orientation), w.softness);
+    welds_.push_back(weld.get());
+    step_start_rows_.push_back(weld.get());
+    world_->addMultiBodyConstraint(weld.get());
+    a.constraints.push_back(std::move(weld));
+    weld_targets_.push_back(w.initial_target);
+    welds_.back()->set_target(bt(w.initial_target.position), bt(w.initial_target.orientation));
+  }
+}
+
+
+}  // namespace
+}  // namespace goalbench::physics::bullet
