@@ -27,8 +27,7 @@ void BulletWorld::configure_object(btCollisionObject* o, const Material& m, Fram
   o->setRollingFriction(m.contact_dims >= 6 ? m.rolling_friction : 0.0);
   o->setRestitution(m.restitution);
   o->setActivationState(DISABLE_DEACTIVATION);
-  o->setUserIndex((ref.kind == FrameRef::Kind::Body ? (1 << 20) : 0) + ref.owner);
-  o->setUserIndex2(ref.link);
+  set_collider_frame(o, ref);
   o->setCollisionFlags(o->getCollisionFlags() | btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);  // contact_added
   collider_softness_[o] = m.softness;
 }
@@ -40,7 +39,6 @@ void BulletWorld::build_articulation(int index) {
   a.owner.assign(n, -1);
   a.in_owner.assign(n, Pose{});
   // Fixed links merge into the nearest moving ancestor (or the base).
-  std::vector<int> bullet_of_owner_desc;  // Bullet link -> description link of the owner
   for (std::size_t i = 1; i < n; ++i) {
     const Link& l = desc.links[i];
     if (l.joint.type == JointType::Fixed) {
@@ -52,6 +50,9 @@ void BulletWorld::build_articulation(int index) {
     }
   }
   const int num_links = static_cast<int>(a.moving.size());
+  // The description link that owns Bullet link b - 1 (b = 0: the base), and its name in messages.
+  auto owner_link = [&](int b) { return b == 0 ? 0 : a.moving[b - 1]; };
+  auto owner_name = [&](int b) { return desc.name + " link '" + desc.links[owner_link(b)].name + "'"; };
   std::vector<Gathered> gathered(num_links + 1);
   for (std::size_t i = 0; i < n; ++i) {
     Gathered& g = gathered[a.owner[i] + 1];
@@ -72,11 +73,9 @@ void BulletWorld::build_articulation(int index) {
   a.principal.resize(num_links + 1);
   std::vector<Vec3> moments(num_links + 1, Vec3::Zero());
   for (int b = 0; b <= num_links; ++b) {
-    const bool base = b == 0;
-    if (base && desc.fixed_base) continue;  // a fixed base keeps its own frame and no mass
-    const std::string name = desc.name + " link '" + desc.links[base ? 0 : a.moving[b - 1]].name + "'";
+    if (b == 0 && desc.fixed_base) continue;  // a fixed base keeps its own frame and no mass
     if (gathered[b].mass.mass <= 0)
-      throw std::invalid_argument("bullet: " + name + ": a moving link needs a positive mass");
+      throw std::invalid_argument("bullet: " + owner_name(b) + ": a moving link needs a positive mass");
     std::tie(a.principal[b], moments[b]) = gathered[b].mass.principal();
   }
 
@@ -114,13 +113,11 @@ void BulletWorld::build_articulation(int index) {
   world_->addMultiBody(a.body.get());
 
   for (int b = 0; b <= num_links; ++b) {
-    const int desc_link = b == 0 ? 0 : a.moving[b - 1];
-    const std::string name = desc.name + " link '" + desc.links[desc_link].name + "'";
-    btCollisionShape* shape = make_owner_shape(gathered[b], a.principal[b], name);
+    btCollisionShape* shape = make_owner_shape(gathered[b], a.principal[b], owner_name(b));
     if (!shape) continue;
     auto collider = std::make_unique<btMultiBodyLinkCollider>(a.body.get(), b - 1);
     collider->setCollisionShape(shape);
-    configure_object(collider.get(), gathered[b].material, FrameRef::of_link(index, desc_link));
+    configure_object(collider.get(), gathered[b].material, FrameRef::of_link(index, owner_link(b)));
     const bool is_static = b == 0 && desc.fixed_base;
     const int group = is_static ? btBroadphaseProxy::StaticFilter : btBroadphaseProxy::DefaultFilter;
     const int mask = is_static ? btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter
@@ -153,12 +150,7 @@ void BulletWorld::build_articulation(int index) {
     }
     a.body->setJointPos(b - 1, j.initial_position);
   }
-  if (!driven.empty()) {
-    auto drives = std::make_unique<JointDrivesConstraint>(a.body.get(), std::move(driven));
-    world_->addMultiBodyConstraint(drives.get());
-    step_start_rows_.push_back(drives.get());
-    a.constraints.push_back(std::move(drives));
-  }
+  if (!driven.empty()) add_rows(a, std::make_unique<JointDrivesConstraint>(a.body.get(), std::move(driven)));
   std::vector<TendonLimitsConstraint::Tendon> tendons;
   for (const FixedTendon& t : scene_.tendons) {
     if (t.articulation != index) continue;
@@ -166,12 +158,7 @@ void BulletWorld::build_articulation(int index) {
     for (const FixedTendon::Term& term : t.terms) tendon.terms.emplace_back(a.owner[term.link], term.coef);
     tendons.push_back(std::move(tendon));
   }
-  if (!tendons.empty()) {
-    auto limits = std::make_unique<TendonLimitsConstraint>(a.body.get(), std::move(tendons));
-    world_->addMultiBodyConstraint(limits.get());
-    step_start_rows_.push_back(limits.get());
-    a.constraints.push_back(std::move(limits));
-  }
+  if (!tendons.empty()) add_rows(a, std::make_unique<TendonLimitsConstraint>(a.body.get(), std::move(tendons)));
   articulations_.push_back(std::move(a));
   update_kinematics(index);
 }
@@ -218,14 +205,18 @@ void BulletWorld::build_welds() {
     auto weld = std::make_unique<SoftWeldConstraint>(a.body.get(), owner, bt(link_in_bullet.position),
                                                      bt(link_in_bullet.orientation), w.softness);
     welds_.push_back(weld.get());
-    step_start_rows_.push_back(weld.get());
-    world_->addMultiBodyConstraint(weld.get());
-    a.constraints.push_back(std::move(weld));
+    add_rows(a, std::move(weld));
     weld_targets_.push_back(w.initial_target);
     welds_.back()->set_target(bt(w.initial_target.position), bt(w.initial_target.orientation));
   }
 }
 
+// Our solver rows: the world solves them, each physics step starts them, the articulation owns them.
+void BulletWorld::add_rows(ArticulationData& a, std::unique_ptr<StepStartRows> rows) {
+  world_->addMultiBodyConstraint(rows.get());
+  step_start_rows_.push_back(rows.get());
+  a.constraints.push_back(std::move(rows));
+}
 
 }  // namespace
 }  // namespace goalbench::physics::bullet

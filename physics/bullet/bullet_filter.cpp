@@ -95,14 +95,14 @@ class PairFilter : public btOverlapFilterCallback {
   std::vector<char> collides_, paired_;  // count_ x count_, by user index 3
 };
 
-// Every collider's user pointer is its world's filter.
-const PairFilter& filter_of(const btCollisionObject* o) { return *static_cast<const PairFilter*>(o->getUserPointer()); }
+// Every collider's user pointer is its world's filter (none until the world installs it).
+const PairFilter* filter_of(const btCollisionObject* o) { return static_cast<const PairFilter*>(o->getUserPointer()); }
 bool frictionless_pair(const btCollisionObject* a, const btCollisionObject* b) {
-  const auto* filter = static_cast<const PairFilter*>(a->getUserPointer());
+  const PairFilter* filter = filter_of(a);
   return filter != nullptr && filter->frictionless(a, b);
 }
-const ContactSoftness& softness_of(const btCollisionObject* o) { return filter_of(o).softness(o); }
-bool pyramidal_world(const btCollisionObject* o) { return filter_of(o).pyramidal(); }
+const ContactSoftness& softness_of(const btCollisionObject* o) { return filter_of(o)->softness(o); }
+bool pyramidal_world(const btCollisionObject* o) { return filter_of(o)->pyramidal(); }
 
 // MuJoCo combines the frictions of two geoms by taking the larger one; an explicit frictionless
 // pair (condim 1) has none.
@@ -151,7 +151,7 @@ class PairDispatcher final : public btCollisionDispatcher {
     if (const auto* la = btMultiBodyLinkCollider::upcast(a))
       if (const auto* lb = btMultiBodyLinkCollider::upcast(b))
         if (la->m_multiBody == lb->m_multiBody) {
-          const auto* filter = static_cast<const PairFilter*>(a->getUserPointer());
+          const PairFilter* filter = filter_of(a);
           if (filter != nullptr && filter->paired(a, b)) return true;
         }
     return btCollisionDispatcher::needsCollision(a, b);

@@ -7,6 +7,24 @@
 namespace goalbench::physics::bullet {
 namespace {
 
+// An owner's world frame: Bullet's frame of the base (owner -1) or of a link.
+btTransform owner_transform(const ArticulationData& a, int owner) {
+  return owner < 0 ? a.body->getBaseWorldTransform() : a.body->getLink(owner).m_cachedWorldTransform;
+}
+
+// A rigid body's pose and velocities, with Bullet's interpolated copies of them, and no forces left.
+void set_rigid_state(btRigidBody& body, const btTransform& t, const btVector3& linear, const btVector3& angular) {
+  body.setCenterOfMassTransform(t);
+  body.setInterpolationWorldTransform(t);
+  body.setLinearVelocity(linear);
+  body.setAngularVelocity(angular);
+  body.setInterpolationLinearVelocity(linear);
+  body.setInterpolationAngularVelocity(angular);
+  body.clearForces();
+  body.updateInertiaTensor();
+}
+
+
 void BulletWorld::set_servo_control(int servo, double control) {
   const PositionServo& s = scene_.servos.at(servo);
   controls_[servo] = std::clamp(control, s.control_range[0], s.control_range[1]);
@@ -24,7 +42,7 @@ Pose BulletWorld::frame_pose(const FrameRef& f) const {
   }
   const int owner = bullet_link(f.owner, f.link, "frame_pose");
   const ArticulationData& a = articulations_[f.owner];
-  const btTransform t = owner < 0 ? a.body->getBaseWorldTransform() : a.body->getLink(owner).m_cachedWorldTransform;
+  const btTransform t = owner_transform(a, owner);
   return eig(t) * a.principal[owner + 1].inverse() * a.in_owner[f.link];
 }
 
@@ -41,7 +59,7 @@ Twist BulletWorld::frame_velocity(const FrameRef& f, const Vec3& offset) const {
     const ArticulationData& a = articulations_[f.owner];
     const int owner = a.owner[f.link];
     a.body->compTreeLinkVelocities(scratch_omega_.data(), scratch_vel_.data());
-    const btTransform t = owner < 0 ? a.body->getBaseWorldTransform() : a.body->getLink(owner).m_cachedWorldTransform;
+    const btTransform t = owner_transform(a, owner);
     // compTreeLinkVelocities reports each link's velocities in the link's own frame.
     omega = eig(t.getBasis() * scratch_omega_[owner + 1]);
     v_com = eig(t.getBasis() * scratch_vel_[owner + 1]);
@@ -51,24 +69,18 @@ Twist BulletWorld::frame_velocity(const FrameRef& f, const Vec3& offset) const {
 }
 
 double BulletWorld::joint_position(int articulation, int link) const {
-  const int owner = bullet_link(articulation, link, "joint_position");
-  if (owner < 0 || articulations_[articulation].moving[owner] != link)
-    throw std::invalid_argument("bullet: joint_position: link " + std::to_string(link) + " has no moving joint");
+  const int owner = moving_link(articulation, link, "joint_position");
   return articulations_[articulation].body->getJointPos(owner);
 }
 
 double BulletWorld::joint_velocity(int articulation, int link) const {
-  const int owner = bullet_link(articulation, link, "joint_velocity");
-  if (owner < 0 || articulations_[articulation].moving[owner] != link)
-    throw std::invalid_argument("bullet: joint_velocity: link " + std::to_string(link) + " has no moving joint");
+  const int owner = moving_link(articulation, link, "joint_velocity");
   return articulations_[articulation].body->getJointVel(owner);
 }
 
 void BulletWorld::set_joint_state(int articulation, int link, double position, double velocity) {
-  const int owner = bullet_link(articulation, link, "set_joint_state");
+  const int owner = moving_link(articulation, link, "set_joint_state");
   ArticulationData& a = articulations_[articulation];
-  if (owner < 0 || a.moving[owner] != link)
-    throw std::invalid_argument("bullet: set_joint_state: link " + std::to_string(link) + " has no moving joint");
   a.body->setJointPos(owner, position);
   a.body->setJointVel(owner, velocity);
   update_kinematics(articulation);
@@ -77,15 +89,7 @@ void BulletWorld::set_joint_state(int articulation, int link, double position, d
 
 void BulletWorld::set_body_state(int body, const Pose& pose, const Twist& velocity) {
   BodyData& b = bodies_.at(body);
-  const btTransform t = bt(pose * b.principal);
-  b.body->setCenterOfMassTransform(t);
-  b.body->setInterpolationWorldTransform(t);
-  b.body->setLinearVelocity(bt(velocity.linear));
-  b.body->setAngularVelocity(bt(velocity.angular));
-  b.body->setInterpolationLinearVelocity(bt(velocity.linear));
-  b.body->setInterpolationAngularVelocity(bt(velocity.angular));
-  b.body->clearForces();
-  b.body->updateInertiaTensor();
+  set_rigid_state(*b.body, bt(pose * b.principal), bt(velocity.linear), bt(velocity.angular));
   contacts_stale_ = true;
 }
 
@@ -96,6 +100,15 @@ int BulletWorld::bullet_link(int articulation, int link, const char* what) const
   if (link < 0 || link >= static_cast<int>(a.owner.size()))
     throw std::out_of_range(std::string("bullet: ") + what + ": no link " + std::to_string(link));
   return a.owner[link];
+}
+
+// The Bullet link of a description link with a moving joint of its own.
+int BulletWorld::moving_link(int articulation, int link, const char* what) const {
+  const int owner = bullet_link(articulation, link, what);
+  if (owner < 0 || articulations_[articulation].moving[owner] != link)
+    throw std::invalid_argument(std::string("bullet: ") + what + ": link " + std::to_string(link) +
+                                " has no moving joint");
+  return owner;
 }
 
 std::size_t BulletWorld::state_size() const {
@@ -171,14 +184,9 @@ void BulletWorld::restore(const State& s) {
     t.setOrigin(get3());
     const btVector3 r0 = get3(), r1 = get3(), r2 = get3();
     t.setBasis(btMatrix3x3(r0.x(), r0.y(), r0.z(), r1.x(), r1.y(), r1.z(), r2.x(), r2.y(), r2.z()));
-    b.body->setCenterOfMassTransform(t);
-    b.body->setInterpolationWorldTransform(t);
-    b.body->setLinearVelocity(get3());
-    b.body->setAngularVelocity(get3());
-    b.body->setInterpolationLinearVelocity(b.body->getLinearVelocity());
-    b.body->setInterpolationAngularVelocity(b.body->getAngularVelocity());
-    b.body->clearForces();
-    b.body->updateInertiaTensor();
+    const btVector3 linear = get3();
+    const btVector3 angular = get3();
+    set_rigid_state(*b.body, t, linear, angular);
   }
   for (double& c : controls_) c = s.values[i++];
   for (std::size_t w = 0; w < weld_targets_.size(); ++w) {

@@ -59,6 +59,10 @@ Quat eig(const btQuaternion& q) { return Quat(q.w(), q.x(), q.y(), q.z()); }
 Pose eig(const btTransform& t) { return {eig(t.getOrigin()), eig(t.getRotation())}; }
 
 // Every collider carries its FrameRef: user index = kind * 2^20 + owner, user index 2 = link.
+void set_collider_frame(btCollisionObject* o, FrameRef ref) {
+  o->setUserIndex((ref.kind == FrameRef::Kind::Body ? (1 << 20) : 0) + ref.owner);
+  o->setUserIndex2(ref.link);
+}
 FrameRef collider_frame(const btCollisionObject* o) {
   const int code = o->getUserIndex();
   return FrameRef{code >= (1 << 20) ? FrameRef::Kind::Body : FrameRef::Kind::Link, code & ((1 << 20) - 1),
@@ -187,11 +191,13 @@ class BulletWorld final : public World {
   void build_articulation(int index);
   void build_body(int index);
   void build_welds();
+  void add_rows(ArticulationData& a, std::unique_ptr<StepStartRows> rows);
   // bullet_step.cpp
   void update_kinematics(int articulation);
   void drop_contact_caches();
   // bullet_state.cpp
   int bullet_link(int articulation, int link, const char* what) const;
+  int moving_link(int articulation, int link, const char* what) const;
   std::size_t state_size() const;
 
   Scene scene_;
