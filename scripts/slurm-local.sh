@@ -242,7 +242,7 @@ cmd_start() {
     started=$(date +%s)
     slurmd -f "$CONF" || { show_logs; die "slurmd failed to start (log: $STATE/log/slurmd.log)"; }
   fi
-  local t0=$SECONDS st= up=0
+  local t0=$SECONDS st='' up=0
   while ((SECONDS - t0 < START_TIMEOUT)); do
     st=$(node_state || true)
     if [[ $st == idle ]] && (($(slurmd_start_time) >= started)); then up=1; break; fi
@@ -323,7 +323,7 @@ cmd_stop() {
   left=$(our_stepds)
   if [[ -n $left ]]; then
     log "killing leftover slurmstepd and their job processes: $left"
-    # shellcheck disable=SC2086
+    # shellcheck disable=SC2046,SC2086 # pid lists, split on purpose
     kill -KILL $(descendants $left) $left 2>/dev/null || true
     sleep 0.2
   fi
