@@ -23,17 +23,34 @@
 # session's jobcomp.txt is kept as jobcomp.txt.prev.
 # Ports: GOALBENCH_SLURM_PORT (slurmctld, default 6817) and that +1 (slurmd).
 #
-# What a caller should use for job state and exit code (no slurmdbd here):
-#   - sacct does NOT work: with AccountingStorageType=accounting_storage/none
-#     it prints "Slurm accounting storage is disabled" and exits 1 (the
-#     filetxt accounting storage was removed from Slurm long ago, and sacct
-#     cannot read the jobcomp file). Do not rely on sacct with this rig.
-#   - squeue -h -t all -j ID -o '%i %T'  : state of pending/running and of
-#     finished jobs still held by slurmctld (MinJobAge below keeps them 1 h).
-#   - scontrol show job ID               : JobState=..., ExitCode=code:signal
-#     (array tasks: scontrol show job ID_TASK, or -o for one line per task).
-#   - $STATE/jobcomp.txt (jobcomp/filetxt): one line per finished job/task
-#     with JobId= JobState= ExitCode=; this is permanent, unlike the above.
+# What a caller should use for job state and exit code (no slurmdbd here;
+# all of this was checked on Slurm 22.05.8):
+#   - plain sacct does NOT work: with accounting_storage/none it prints
+#     "Slurm accounting storage is disabled" and exits 1.
+#   - sacct -c (--completion) reads the jobcomp file instead and works:
+#       sacct -c -j RAWID -P -n -o jobid,state,exitcode 2>/dev/null
+#     but it only knows raw job ids (an array task shows as its raw id, not
+#     ARRAY_TASK), prints "Unknown type ArrayJobId" errors on stderr for
+#     array tasks (harmless, exit 0), lists one row per completion event
+#     (a requeue adds a row with state PENDING) and has no running jobs.
+#     Its ExitCode for TIMEOUT/CANCELLED is 0:0; scontrol says 0:15.
+#   - squeue -h -t all -j ID -o '%i %A %T %r': state of pending/running jobs
+#     and of finished ones still held by slurmctld (MinJobAge: 1 h);
+#     %i is ARRAY_TASK, %A the raw id.
+#   - scontrol -o show job ID (or ARRAY_TASK): JobState=, ExitCode=code:signal,
+#     Restarts= (the one source with correct exit codes for every state).
+#   - $STATE/jobcomp.txt (jobcomp/filetxt): one line per completion event with
+#     JobId= JobState= ArrayJobId= ArrayTaskId= ExitCode=; kept until the
+#     next start, unlike slurmctld's memory. Take the last line per job.
+# Other things seen here that a caller must know:
+#   - scancel RAWID of an array task is silently refused (exit 0, slurmctld
+#     logs "invalid JobId"); scancel ARRAYID_TASK or ARRAYID works. scontrol
+#     requeue RAWID does work.
+#   - scontrol requeue works on RUNNING and on finished (COMPLETED, FAILED,
+#     TIMEOUT, CANCELLED) batch jobs; the job then waits cred_expire (10 s)
+#     in PENDING/BeginTime and runs again with SLURM_RESTART_COUNT set.
+#   - --time limits are enforced by a 30 s sweep: a --time=0:01 (1 min) job
+#     turns TIMEOUT 60-90 s after it starts.
 #
 # Needs root: slurmd has to start job steps as the submitting user, and
 # SlurmUser=root keeps the rig free of a separate slurm account.
