@@ -3,7 +3,7 @@
 # run an sbatch array of 3 tasks, wait for it, check each task's state, exit
 # code and output, stop. Exits non-zero on any failure; the trap stops Slurm
 # and removes the state folder even then (logs are printed first on failure).
-# Needs root (or sudo). Takes about 10 s, at most ~50 s.
+# Needs root (or sudo). Takes about 15 s here (stop alone ~6 s), at most ~50 s.
 #
 # Runs in its own state folder and on its own ports, so a developer's
 # scripts/slurm-local.sh instance (default folder, port 6817) is not touched.
