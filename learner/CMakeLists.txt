@@ -6,6 +6,7 @@ add_library(goalbench_learner
   src/replay_buffer.cpp
   src/sac.cpp
   src/options.cpp
+  src/train_options.cpp
   src/trainer.cpp)
 target_include_directories(goalbench_learner PUBLIC include)
 target_link_libraries(goalbench_learner

@@ -90,7 +90,7 @@ std::string fixed(double v, int decimals) {
 int run_bench_physics(const BenchPhysicsOptions& o, std::ostream& out, std::ostream& err) {
   if (o.steps < kRounds) throw UsageError("--steps must be at least " + std::to_string(kRounds));
   const std::string backend = o.backend.empty() ? physics::backend_names().front() : o.backend;
-  const std::filesystem::path reference_dir = o.reference_given ? o.reference_dir : GOALBENCH_REFERENCE_DIR_DEFAULT;
+  const std::filesystem::path reference_dir = o.reference_dir.value_or(GOALBENCH_REFERENCE_DIR_DEFAULT);
 
   std::vector<std::string> ids;
   if (o.task == "all") {

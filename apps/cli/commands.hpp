@@ -34,8 +34,7 @@ int run_list(const ListOptions& options, std::ostream& out);
 struct RolloutOptions {
   std::string task;
   std::string policy;  // random | zero | scripted; empty with --actions
-  int episodes = 1;
-  bool episodes_given = false;
+  std::optional<int> episodes;  // unset: 1, or with --actions the episodes in the file
   std::uint64_t seed = 0;
   std::string backend;
   bool json = false;
@@ -49,8 +48,7 @@ struct BenchPhysicsOptions {
   std::string task = "all";
   int steps = 2000;
   std::string backend;
-  std::string reference_dir;  // empty: GOALBENCH_REFERENCE_DIR_DEFAULT
-  bool reference_given = false;
+  std::optional<std::string> reference_dir;  // unset: GOALBENCH_REFERENCE_DIR_DEFAULT
   bool json = false;
   std::uint64_t seed = 0;
 };
@@ -75,7 +73,7 @@ struct TrainCommandOptions {
   curriculum::CurriculumOptions curriculum;
   std::string out_dir;
   bool resume = false;
-  bool steps_given = false;
+  std::optional<std::int64_t> given_steps;  // --steps as given: a resumed run keeps its total without it
   bool quiet = false;
   std::int64_t video_every = 0;  // environment steps between evaluation videos; 0: none
   std::string video_camera;      // "" : the task's default view

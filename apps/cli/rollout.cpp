@@ -95,11 +95,11 @@ int run_rollout(const RolloutOptions& o, std::ostream& out, std::ostream& err) {
 
   std::unique_ptr<tasks::Policy> policy;
   ActionTable table;
-  int episodes = o.episodes;
+  int episodes = o.episodes.value_or(1);
   if (replay) {
     table = read_actions_csv(o.actions, spec.action_dim);
     if (table.episodes.empty()) throw std::runtime_error("actions file '" + o.actions + "' has no actions");
-    if (!o.episodes_given) episodes = static_cast<int>(table.episodes.rbegin()->first) + 1;
+    if (!o.episodes) episodes = static_cast<int>(table.episodes.rbegin()->first) + 1;
     for (int e = 0; e < episodes; ++e)
       if (!table.episodes.count(e))
         throw std::runtime_error("actions file '" + o.actions + "' has no actions for episode " + std::to_string(e) +

@@ -81,8 +81,7 @@ int run_train(const TrainCommandOptions& o, std::ostream& out, std::ostream& err
   }
   std::unique_ptr<learner::Trainer> trainer;
   if (o.resume) {
-    trainer = learner::Trainer::resume(o.out_dir, o.steps_given ? std::optional<std::int64_t>(o.train.steps) : std::nullopt,
-                                       curriculum::selector_factory());
+    trainer = learner::Trainer::resume(o.out_dir, o.given_steps, curriculum::selector_factory());
     err << "goalbench: resuming " << o.out_dir << " at " << trainer->env_steps() << " of " << trainer->options().steps
         << " environment steps\n";
   } else {

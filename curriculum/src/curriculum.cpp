@@ -16,61 +16,64 @@ RowMatrix repeat_observation(const tasks::Observation& at, Eigen::Index n) {
   return at.observation.transpose().replicate(n, 1);
 }
 
-template <typename T>
-T field(const nlohmann::json& j, const char* name) {
-  if (!j.contains(name)) throw std::runtime_error("curriculum: missing field '" + std::string(name) + "'");
-  try {
-    return j.at(name).get<T>();
-  } catch (const nlohmann::json::exception&) {
-    throw std::runtime_error("curriculum: field '" + std::string(name) + "' has the wrong type");
-  }
+learner::OptionTable<CurriculumOptions> make_curriculum_option_table() {
+  using O = CurriculumOptions;
+  learner::OptionTable<O> t;
+  t.add("method",
+        "Goal curriculum: random (one uniform goal per episode; default), random-r (a new uniform goal every "
+        "R steps; the paper's HER-R with --her), vds, vds-r, vdiff, vdiff-r (-r: continuous goal sampling with "
+        "selective resampling)",
+        &O::method);
+  // 0 stands for the default; validate() also checks it against the episode length.
+  t.add("resample_every", "R: steps between resampling points (default 0.2 x episode length)", &O::resample_every)
+      .range(0, 1 << 20);
+  t.add("candidates", "Goals scored per choice (default 1000)", &O::candidates).range(1, 1 << 20);
+  t.add("fit_rate", "VDIFF: the lagged critics re-sync every F training episodes (default 10)", &O::fit_rate)
+      .range(1, 1 << 30);
+  t.add("alp_after", "VDIFF: max(LP, 0) for the first M episodes, then |LP| (default 500)", &O::alp_after)
+      .range(0, 1 << 30);
+  t.add("lp_values", "VDIFF: LP from the target critics (default) or the online ones (ablation)", &O::lp_values);
+  t.add("ensemble", "VDS: Q-functions in the ensemble (default 3)", &O::ensemble).range(2, 64);
+  t.add("ensemble_batch", "VDS: transitions per member and update", &O::ensemble_batch).json_only().at_least(1);
+  t.add("ensemble_updates_per_update", "VDS: ensemble updates per SAC update", &O::ensemble_updates_per_update)
+      .json_only()
+      .at_least(0);
+  return t;
 }
 
 }  // namespace
 
-std::vector<std::string> method_names() { return {"random", "random-r", "vds", "vds-r", "vdiff", "vdiff-r"}; }
+GoalScore goal_score_of(Method m) {
+  switch (m) {
+    case Method::Random:
+    case Method::RandomR: return GoalScore::Uniform;
+    case Method::Vds:
+    case Method::VdsR: return GoalScore::ValueDisagreement;
+    case Method::Vdiff:
+    case Method::VdiffR: return GoalScore::LearningProgress;
+  }
+  throw std::invalid_argument("an unknown curriculum method");
+}
+
+bool resamples(Method m) { return m == Method::RandomR || m == Method::VdsR || m == Method::VdiffR; }
+
+const learner::OptionTable<CurriculumOptions>& curriculum_option_table() {
+  static const learner::OptionTable<CurriculumOptions> table = make_curriculum_option_table();
+  return table;
+}
 
 void validate(const CurriculumOptions& o, int max_episode_steps) {
-  const auto names = method_names();
-  if (std::find(names.begin(), names.end(), o.method) == names.end())
-    throw std::invalid_argument("unknown curriculum method '" + o.method +
-                                "' (known: random, random-r, vds, vds-r, vdiff, vdiff-r)");
-  if (o.resample_every < 0 || o.resample_every > max_episode_steps)
+  curriculum_option_table().validate(o);
+  if (o.resample_every > max_episode_steps)
     throw std::invalid_argument("--resample-every " + std::to_string(o.resample_every) + " is outside 1.." +
                                 std::to_string(max_episode_steps) + " (0: 0.2 x the episode length)");
-  if (o.candidates < 1) throw std::invalid_argument("--candidates must be at least 1");
-  if (o.fit_rate < 1) throw std::invalid_argument("--fit-rate must be at least 1 episode");
-  if (o.alp_after < 0) throw std::invalid_argument("--alp-after must be >= 0 episodes");
-  if (o.lp_values != "target" && o.lp_values != "online")
-    throw std::invalid_argument("--lp-values is '" + o.lp_values + "', expected target or online");
-  if (o.ensemble < 2) throw std::invalid_argument("--ensemble must be at least 2 Q-functions");
-  if (o.ensemble_batch < 1) throw std::invalid_argument("the ensemble batch must be at least 1");
-  if (!(o.ensemble_updates_per_update >= 0)) throw std::invalid_argument("ensemble updates per update must be >= 0");
 }
 
-nlohmann::json to_json(const CurriculumOptions& o) {
-  return {{"method", o.method},
-          {"resample_every", o.resample_every},
-          {"candidates", o.candidates},
-          {"fit_rate", o.fit_rate},
-          {"alp_after", o.alp_after},
-          {"lp_values", o.lp_values},
-          {"ensemble", o.ensemble},
-          {"ensemble_batch", o.ensemble_batch},
-          {"ensemble_updates_per_update", o.ensemble_updates_per_update}};
-}
+nlohmann::json to_json(const CurriculumOptions& o) { return curriculum_option_table().to_json(o); }
 
 CurriculumOptions curriculum_options_from_json(const nlohmann::json& j) {
   CurriculumOptions o;
-  o.method = field<std::string>(j, "method");
-  o.resample_every = field<int>(j, "resample_every");
-  o.candidates = field<int>(j, "candidates");
-  o.fit_rate = field<int>(j, "fit_rate");
-  o.alp_after = field<int>(j, "alp_after");
-  o.lp_values = field<std::string>(j, "lp_values");
-  o.ensemble = field<int>(j, "ensemble");
-  o.ensemble_batch = field<int>(j, "ensemble_batch");
-  o.ensemble_updates_per_update = field<double>(j, "ensemble_updates_per_update");
+  curriculum_option_table().read_json(o, j, "curriculum");
   return o;
 }
 
@@ -306,14 +309,15 @@ void CurriculumSelector::load(learner::ByteReader& in) {
 std::unique_ptr<CurriculumSelector> make_selector(const CurriculumOptions& o, learner::Sac& agent,
                                                   const tasks::TaskSpec& spec, std::uint64_t seed) {
   validate(o, spec.max_episode_steps);
-  const bool resampling = o.method.ends_with("-r");
+  const bool resampling = resamples(o.method);
   const int R = o.resample_every > 0 ? o.resample_every
                                      : std::max(1, static_cast<int>(std::lround(0.2 * spec.max_episode_steps)));
   std::unique_ptr<GoalScorer> scorer;
-  if (o.method.starts_with("vdiff"))
+  if (goal_score_of(o.method) == GoalScore::LearningProgress)
     scorer = std::make_unique<LearningProgressScorer>(
-        agent, o.fit_rate, o.alp_after, o.lp_values == "online" ? learner::ValueSource::Online : learner::ValueSource::Target);
-  else if (o.method.starts_with("vds"))
+        agent, o.fit_rate, o.alp_after,
+        o.lp_values == LpValues::Online ? learner::ValueSource::Online : learner::ValueSource::Target);
+  else if (goal_score_of(o.method) == GoalScore::ValueDisagreement)
     scorer = std::make_unique<ValueEnsemble>(agent, o.ensemble, o.ensemble_batch, o.ensemble_updates_per_update, seed);
   using Rule = CurriculumSelector::Rule;
   const Rule rule = !resampling ? Rule::Never : (scorer ? Rule::Selective : Rule::Always);

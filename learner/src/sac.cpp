@@ -80,7 +80,7 @@ Sac::Sac(SacDimensions dims, SacOptions options, std::uint64_t seed)
   entropy_optimizer_.learning_rate = options_.entropy_learning_rate;
   observation_normalizer_ = Normalizer(dims.observation);
   goal_normalizer_ = Normalizer(dims.goal);
-  if (!options_.target_entropy_set) options_.target_entropy = -static_cast<double>(dims.action);
+  if (!options_.target_entropy) options_.target_entropy = -static_cast<double>(dims.action);
 }
 
 double Sac::entropy_coef() const { return std::exp(log_entropy_coef_); }
@@ -363,7 +363,7 @@ UpdateStats Sac::update(const TransitionBatch& batch) {
   actor_optimizer_.step(actor_);
 
   // Entropy step: minimise -log(alpha) * mean(log pi + target entropy).
-  if (options_.tune_entropy) entropy_optimizer_.step(log_entropy_coef_, -(mean_log_prob + options_.target_entropy));
+  if (options_.tune_entropy) entropy_optimizer_.step(log_entropy_coef_, -(mean_log_prob + *options_.target_entropy));
   stats.entropy_coef = entropy_coef();
   return stats;
 }

@@ -172,16 +172,6 @@ std::string csv_row(const EvalRow& r) {
   return out.str();
 }
 
-template <typename T>
-T field(const nlohmann::json& j, const char* name, const std::string& where) {
-  if (!j.contains(name)) throw std::runtime_error(where + ": missing field '" + name + "'");
-  try {
-    return j.at(name).get<T>();
-  } catch (const nlohmann::json::exception&) {
-    throw std::runtime_error(where + ": field '" + std::string(name) + "' has the wrong type");
-  }
-}
-
 }  // namespace
 
 void GoalStatistics::add(const GoalStatistics& o) {
@@ -200,101 +190,6 @@ const char* metrics_header() {
   return "env_steps,updates,wall_seconds,success_rate,mean_return,critic_loss,actor_loss,entropy_coef,env_steps_per_s,"
          "updates_per_s,episodes,train_success_rate,goal_score,switch_fraction,candidate_score,goal_distance_from_start,"
          "goal_selection_seconds\n";
-}
-
-nlohmann::json to_json(const TrainOptions& o) {
-  nlohmann::json sac = {{"hidden", o.sac.hidden},
-                        {"actor_learning_rate", o.sac.actor_learning_rate},
-                        {"critic_learning_rate", o.sac.critic_learning_rate},
-                        {"entropy_learning_rate", o.sac.entropy_learning_rate},
-                        {"gamma", o.sac.gamma},
-                        {"polyak", o.sac.polyak},
-                        {"action_l2", o.sac.action_l2},
-                        {"initial_entropy_coef", o.sac.initial_entropy_coef},
-                        {"tune_entropy", o.sac.tune_entropy},
-                        {"target_entropy", o.sac.target_entropy_set ? nlohmann::json(o.sac.target_entropy) : nlohmann::json()},
-                        {"clip_target", o.sac.clip_target},
-                        {"log_std_min", o.sac.log_std_min},
-                        {"log_std_max", o.sac.log_std_max},
-                        {"init", o.sac.init == Init::Xavier ? "xavier" : "he"},
-                        {"parallel_update", o.sac.parallel_update}};
-  return {{"algorithm", o.her ? "sac+her" : "sac"},
-          {"task", o.task},
-          {"backend", o.backend},
-          {"her", o.her},
-          {"her_k", o.her_k},
-          {"steps", o.steps},
-          {"seed", o.seed},
-          {"envs", o.envs},
-          {"updates_per_step", o.updates_per_step},
-          {"target_update_every", o.target_update_every},
-          {"batch_size", o.batch_size},
-          {"buffer_capacity", o.buffer_capacity},
-          {"eval_every", o.eval_every},
-          {"eval_episodes", o.eval_episodes},
-          {"eval_seed", o.eval_seed},
-          {"terminate_on_success", o.terminate_on_success ? nlohmann::json(*o.terminate_on_success) : nlohmann::json()},
-          {"checkpoint_buffer", o.checkpoint_buffer},
-          {"random_action_prob", o.random_action_prob},
-          {"drop_goal_switches", o.drop_goal_switches},
-          {"replay_priority", o.replay_priority},
-          {"energy_clip", o.energy_clip},
-          {"curriculum", o.curriculum},
-          {"sac", sac}};
-}
-
-TrainOptions train_options_from_json(const nlohmann::json& j) {
-  const std::string where = "config.json";
-  TrainOptions o;
-  o.task = field<std::string>(j, "task", where);
-  o.backend = field<std::string>(j, "backend", where);
-  o.her = field<bool>(j, "her", where);
-  o.her_k = field<double>(j, "her_k", where);
-  o.steps = field<std::int64_t>(j, "steps", where);
-  o.seed = field<std::uint64_t>(j, "seed", where);
-  o.envs = field<int>(j, "envs", where);
-  o.updates_per_step = field<double>(j, "updates_per_step", where);
-  o.batch_size = field<int>(j, "batch_size", where);
-  // Run directories written before the option existed updated their targets once per cycle.
-  if (j.contains("target_update_every")) o.target_update_every = field<std::int64_t>(j, "target_update_every", where);
-  o.buffer_capacity = field<std::int64_t>(j, "buffer_capacity", where);
-  o.eval_every = field<std::int64_t>(j, "eval_every", where);
-  o.eval_episodes = field<int>(j, "eval_episodes", where);
-  o.eval_seed = field<std::uint64_t>(j, "eval_seed", where);
-  if (j.contains("terminate_on_success") && !j["terminate_on_success"].is_null())
-    o.terminate_on_success = field<bool>(j, "terminate_on_success", where);
-  o.checkpoint_buffer = field<bool>(j, "checkpoint_buffer", where);
-  if (j.contains("curriculum")) o.curriculum = j["curriculum"];
-  o.random_action_prob = field<double>(j, "random_action_prob", where);
-  o.drop_goal_switches = field<bool>(j, "drop_goal_switches", where);
-  // Run directories written before prioritised replay existed sampled uniformly.
-  if (j.contains("replay_priority")) o.replay_priority = field<std::string>(j, "replay_priority", where);
-  if (j.contains("energy_clip")) o.energy_clip = field<double>(j, "energy_clip", where);
-  const auto sac = field<nlohmann::json>(j, "sac", where);
-  const std::string sw = where + " sac";
-  o.sac.hidden = field<std::vector<int>>(sac, "hidden", sw);
-  o.sac.actor_learning_rate = field<double>(sac, "actor_learning_rate", sw);
-  o.sac.critic_learning_rate = field<double>(sac, "critic_learning_rate", sw);
-  o.sac.entropy_learning_rate = field<double>(sac, "entropy_learning_rate", sw);
-  o.sac.gamma = field<double>(sac, "gamma", sw);
-  o.gamma_set = true;  // the file's gamma is the one the run used
-  o.sac.polyak = field<double>(sac, "polyak", sw);
-  if (sac.contains("action_l2")) o.sac.action_l2 = field<double>(sac, "action_l2", sw);  // absent before it existed
-  o.sac.initial_entropy_coef = field<double>(sac, "initial_entropy_coef", sw);
-  o.sac.tune_entropy = field<bool>(sac, "tune_entropy", sw);
-  if (sac.contains("target_entropy") && !sac["target_entropy"].is_null()) {
-    o.sac.target_entropy = field<double>(sac, "target_entropy", sw);
-    o.sac.target_entropy_set = true;
-  }
-  o.sac.clip_target = field<bool>(sac, "clip_target", sw);
-  o.sac.log_std_min = field<double>(sac, "log_std_min", sw);
-  o.sac.log_std_max = field<double>(sac, "log_std_max", sw);
-  const auto init = field<std::string>(sac, "init", sw);
-  if (init != "xavier" && init != "he") throw std::runtime_error(sw + ": field 'init' is '" + init + "', expected xavier or he");
-  o.sac.init = init == "xavier" ? Init::Xavier : Init::He;
-  // Run directories written before the update split its batch name the option parallel_critics.
-  o.sac.parallel_update = field<bool>(sac, sac.contains("parallel_update") ? "parallel_update" : "parallel_critics", sw);
-  return o;
 }
 
 TrainOptions read_run_config(const std::string& run_dir) {
@@ -324,31 +219,19 @@ Trainer::Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFa
 Trainer::Trainer(TrainOptions options, std::string out_dir, const GoalSelectorFactory& selectors, bool resuming)
     : options_(std::move(options)), dir_(std::move(out_dir)) {
   const TrainOptions& o = options_;
-  if (o.steps <= 0) throw std::invalid_argument("--steps must be positive");
-  if (o.envs <= 0) throw std::invalid_argument("--envs must be positive");
-  if (!(o.updates_per_step >= 0) || !std::isfinite(o.updates_per_step)) throw std::invalid_argument("--updates-per-step must be >= 0");
-  if (o.target_update_every < 0) throw std::invalid_argument("--target-update-every must be >= 0");
-  if (o.batch_size <= 0) throw std::invalid_argument("--batch-size must be positive");
-  if (o.eval_every <= 0) throw std::invalid_argument("--eval-every must be positive");
-  if (o.eval_episodes <= 0) throw std::invalid_argument("--eval-episodes must be positive");
-  if (!(o.her_k > 0)) throw std::invalid_argument("the HER k must be positive");
-  if (!(o.random_action_prob >= 0 && o.random_action_prob <= 1))
-    throw std::invalid_argument("--random-actions must be a probability in [0, 1]");
-  if (o.replay_priority != "uniform" && o.replay_priority != "energy")
-    throw std::invalid_argument("--replay-priority '" + o.replay_priority + "' is not one of uniform, energy");
-  if (!(o.energy_clip > 0) || !std::isfinite(o.energy_clip)) throw std::invalid_argument("--energy-clip must be positive");
+  validate(o);
   for (int i = 0; i < o.envs; ++i) envs_.push_back(make_task_env(o));
   reward_env_ = make_task_env(o);
   spec_ = envs_.front()->spec();
   terminate_on_success_ = envs_.front()->terminate_on_success();
-  if (!o.gamma_set) options_.sac.gamma = 1.0 - 1.0 / spec_.max_episode_steps;
-  options_.gamma_set = true;
+  options_.gamma = o.gamma.value_or(1.0 - 1.0 / spec_.max_episode_steps);
+  options_.sac.gamma = *options_.gamma;
   agent_ = std::make_unique<Sac>(dimensions_of(spec_), options_.sac, derive_seed(o.seed, kAgentStream, 0));
   buffer_ = std::make_unique<ReplayBuffer>(
       ReplayBuffer::Dimensions{spec_.observation_dim, spec_.goal_dim, spec_.action_dim, spec_.max_episode_steps},
       std::max<std::int64_t>(o.buffer_capacity, spec_.max_episode_steps));
   buffer_->set_drop_goal_switches(o.drop_goal_switches);
-  if (o.replay_priority == "energy") {
+  if (o.replay_priority == ReplayPriority::Energy) {
     if (spec_.goal_dim < 3)
       throw std::invalid_argument("--replay-priority energy needs a goal whose first three coordinates are a position; " +
                                   spec_.id + "'s goal has " + std::to_string(spec_.goal_dim));

@@ -1,6 +1,9 @@
 // goalbench train / eval / plot / bench learner, and trained policies in rollout.
 #include "run_cli.hpp"
 
+#include "goalbench/curriculum/curriculum.hpp"
+#include "goalbench/learner/trainer.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -98,6 +101,61 @@ TEST(TrainCommand, TakesACurriculum) {
                           "--resample-every", "80", "--quiet"});
   EXPECT_EQ(far.code, 1);
   EXPECT_NE(far.err.find("--resample-every 80"), std::string::npos) << far.err;
+}
+
+// Every flag of train, as before the options were declared in tables, and every declared flag.
+TEST(TrainCommand, HelpListsEveryOption) {
+  const Result r = run({"train", "--help"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto listed = [&](const std::string& flag) {  // as a whole word: --her is not --her-k
+    for (std::size_t at = r.out.find(flag); at != std::string::npos; at = r.out.find(flag, at + 1)) {
+      const char next = at + flag.size() < r.out.size() ? r.out[at + flag.size()] : ' ';
+      if (!std::isalnum(static_cast<unsigned char>(next)) && next != '-') return true;
+    }
+    return false;
+  };
+  for (const char* flag :
+       {"--task", "--her", "--no-her", "--her-k", "--steps", "--seed", "--out", "--envs", "--updates-per-step",
+        "--eval-every", "--eval-episodes", "--eval-seed", "--batch-size", "--buffer", "--gamma", "--polyak",
+        "--target-update-every", "--action-l2", "--lr", "--actor-lr", "--hidden", "--backend", "--terminate-on-success",
+        "--no-terminate-on-success", "--no-buffer-checkpoint", "--random-actions", "--replay-priority", "--energy-clip",
+        "--drop-goal-switches", "--method", "--resample-every", "--candidates", "--fit-rate", "--alp-after",
+        "--lp-values", "--ensemble", "--resume", "--quiet", "--video-every", "--video-camera"})
+    EXPECT_TRUE(listed(flag)) << flag << "\n" << r.out;
+  auto expect_listed = [&](const auto& table) {
+    for (const auto& option : table.options())
+      if (!option.flags.empty()) {
+        EXPECT_TRUE(listed(option.display_name())) << option.name;
+        EXPECT_NE(r.out.find(option.help.substr(0, 30)), std::string::npos) << option.name;
+      }
+  };
+  expect_listed(learner::train_option_table());
+  expect_listed(curriculum::curriculum_option_table());
+}
+
+// A value out of an option's range is a usage error with the table's complaint.
+TEST(TrainCommand, BadValuesAreUsageErrorsNamingTheFlag) {
+  TempDir tmp("goalbench_train");
+  struct Case {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  for (const Case& c : std::vector<Case>{
+           {{"--envs", "0"}, "--envs must be in [1, 256]"},
+           {{"--random-actions", "2"}, "--random-actions must be a probability in [0, 1]"},
+           {{"--replay-priority", "energetic"}, "--replay-priority is 'energetic', expected uniform or energy"},
+           {{"--lp-values", "lagged"}, "--lp-values is 'lagged', expected target or online"},
+           {{"--ensemble", "1"}, "--ensemble must be in [2, 64]"},
+           {{"--gamma", "1"}, "--gamma must be in [0, 0.9999999]"},
+       }) {
+    std::vector<std::string> args{"train", "--task", "FetchReach-v1", "--out", (tmp / "run").string()};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const Result r = run(args);
+    EXPECT_EQ(r.code, 2) << c.message;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(tmp / "run")) << "nothing is written for a refused command line";
 }
 
 TEST(TrainCommand, WritesEvaluationVideos) {

@@ -210,7 +210,7 @@ learner::TrainOptions small_run(const std::string& method, std::int64_t steps) {
   o.eval_episodes = 2;
   o.sac.hidden = {32, 32};
   CurriculumOptions c;
-  c.method = method;
+  curriculum_option_table().set(c, "method", method);
   c.resample_every = 10;
   c.candidates = 50;
   c.fit_rate = 2;
@@ -306,17 +306,37 @@ INSTANTIATE_TEST_SUITE_P(Methods, CurriculumResume, ::testing::Values("vds-r", "
 
 TEST(Options, BadValuesAreNamed) {
   CurriculumOptions o;
-  o.method = "goalgan";
   EXPECT_THROW(
-      try { validate(o, 50); } catch (const std::invalid_argument& e) {
+      try { curriculum_option_table().set(o, "method", "goalgan"); } catch (const std::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find("goalgan"), std::string::npos);
         throw;
       },
       std::invalid_argument);
-  o.method = "vdiff-r";
+  o.method = Method::VdiffR;
   o.resample_every = 60;
   EXPECT_THROW(validate(o, 50), std::invalid_argument);
   EXPECT_EQ(curriculum_options_from_json(to_json(o)).resample_every, 60);
+}
+
+TEST(Options, MethodsAreNamedOnceAndQueried) {
+  EXPECT_EQ(learner::enum_name_list<Method>(),
+            (std::vector<std::string>{"random", "random-r", "vds", "vds-r", "vdiff", "vdiff-r"}));
+  EXPECT_EQ(goal_score_of(Method::RandomR), GoalScore::Uniform);
+  EXPECT_EQ(goal_score_of(Method::Vds), GoalScore::ValueDisagreement);
+  EXPECT_EQ(goal_score_of(Method::VdiffR), GoalScore::LearningProgress);
+  EXPECT_TRUE(resamples(Method::VdsR));
+  EXPECT_FALSE(resamples(Method::Vdiff));
+  CurriculumOptions o;
+  o.lp_values = LpValues::Online;
+  EXPECT_EQ(to_json(o)["lp_values"], "online");
+  EXPECT_EQ(curriculum_options_from_json(to_json(o)).lp_values, LpValues::Online);
+  o.ensemble_batch = 0;  // no flag: the complaint goes by the option's name
+  try {
+    validate(o, 50);
+    FAIL() << "an empty ensemble batch was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "ensemble_batch must be positive");
+  }
 }
 
 }  // namespace

@@ -1,3 +1,3 @@
 goalbench_test(learner_tests
-  SOURCES learner_tests.cpp trainer_tests.cpp
+  SOURCES learner_tests.cpp options_tests.cpp trainer_tests.cpp
   LIBS goalbench_learner goalbench_tasks)

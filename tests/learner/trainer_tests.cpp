@@ -83,6 +83,8 @@ TEST(Trainer, WritesTheRunDirectory) {
   const TrainOptions read = read_run_config(dir);
   EXPECT_EQ(to_json(read), to_json(t.options()));
   EXPECT_DOUBLE_EQ(read.sac.gamma, 0.98);  // 1 - 1/50 for a 50-step task
+  ASSERT_TRUE(read.gamma);
+  EXPECT_DOUBLE_EQ(*read.gamma, 0.98);
   for (const auto& f : fs::directory_iterator(dir))
     EXPECT_EQ(f.path().string().find(".tmp"), std::string::npos) << f.path();
 }
@@ -198,7 +200,7 @@ TEST(Trainer, ResumesARunWrittenBeforeLaterOptions) {
 // is learned, and a resumed run still continues exactly (the priorities are rebuilt on load).
 TEST(Trainer, EnergyPrioritisedReplayResumesExactly) {
   TrainOptions o = small_run(600);
-  o.replay_priority = "energy";
+  o.replay_priority = ReplayPriority::Energy;
   const std::string uniform = fresh_dir("uniform_replay"), whole = fresh_dir("energy_whole"),
                     resumed = fresh_dir("energy_resumed");
   Trainer(small_run(600), uniform).run();
@@ -211,13 +213,13 @@ TEST(Trainer, EnergyPrioritisedReplayResumesExactly) {
   EXPECT_EQ(w, without_timing(csv(fs::path(resumed) / "metrics.csv")));
   EXPECT_EQ(read_file(fs::path(whole) / "policy.bin"), read_file(fs::path(resumed) / "policy.bin"));
   EXPECT_NE(read_file(fs::path(whole) / "policy.bin"), read_file(fs::path(uniform) / "policy.bin"));
-  EXPECT_EQ(read_run_config(whole).replay_priority, "energy");
+  EXPECT_EQ(read_run_config(whole).replay_priority, ReplayPriority::Energy);
 }
 
 TEST(Trainer, RefusesEnergyReplayForAGoalWithoutAPosition) {
   TrainOptions o = small_run(200);
   o.task = "MazeA-v0";
-  o.replay_priority = "energy";
+  o.replay_priority = ReplayPriority::Energy;
   const std::string dir = fresh_dir("energy_maze");
   try {
     Trainer t(o, dir);
@@ -226,9 +228,8 @@ TEST(Trainer, RefusesEnergyReplayForAGoalWithoutAPosition) {
     EXPECT_NE(std::string(e.what()).find("MazeA-v0"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(fs::path(dir) / "config.json")) << "nothing is written for a refused run";
-  o.task = "FetchPush-v1";
-  o.replay_priority = "energetic";
-  EXPECT_THROW(Trainer(o, dir), std::invalid_argument);
+  // An unknown priority is refused where a name becomes the enum.
+  EXPECT_THROW(train_option_table().set(o, "replay_priority", "energetic"), std::invalid_argument);
 }
 
 TEST(Trainer, RefusesACorruptCheckpointAndLeavesTheRunIntact) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "goalbench/learner/goal_selector.hpp"
+#include "goalbench/learner/options.hpp"
 #include "goalbench/learner/sac.hpp"
 #include "goalbench/learner/trainer.hpp"
 #include "goalbench/tasks/env.hpp"
@@ -18,22 +19,42 @@
 
 namespace goalbench::curriculum {
 
-// random | random-r | vds | vds-r | vdiff | vdiff-r
-std::vector<std::string> method_names();
+// The methods: what a goal is scored by (uniform: every goal alike; VDS; VDIFF), with one goal per
+// episode or (-r) continuous goal sampling.
+enum class Method { Random, RandomR, Vds, VdsR, Vdiff, VdiffR };
+inline constexpr learner::EnumName<Method> kMethodNames[] = {{Method::Random, "random"}, {Method::RandomR, "random-r"},
+                                                             {Method::Vds, "vds"},       {Method::VdsR, "vds-r"},
+                                                             {Method::Vdiff, "vdiff"},   {Method::VdiffR, "vdiff-r"}};
+constexpr std::span<const learner::EnumName<Method>> enum_names(Method) { return kMethodNames; }
 
+enum class GoalScore { Uniform, ValueDisagreement, LearningProgress };
+GoalScore goal_score_of(Method method);
+// A new goal every R steps of an episode (the -r methods; selectively where goals are scored).
+bool resamples(Method method);
+
+// The critics VDIFF's learning progress is read from.
+enum class LpValues { Target, Online };
+inline constexpr learner::EnumName<LpValues> kLpValuesNames[] = {{LpValues::Target, "target"},
+                                                                 {LpValues::Online, "online"}};
+constexpr std::span<const learner::EnumName<LpValues>> enum_names(LpValues) { return kLpValuesNames; }
+
+// curriculum_option_table() declares each option (its range, flag and help); the defaults are the
+// initialisers here.
 struct CurriculumOptions {
-  std::string method = "random";
+  Method method = Method::Random;
   int resample_every = 0;    // R in steps; 0: 0.2 x the episode length (the paper's default)
   int candidates = 1000;     // N goals scored per choice
   int fit_rate = 10;         // F: VDIFF's lagged critics re-sync every F training episodes
   int alp_after = 500;       // M: VDIFF scores max(LP, 0) for the first M episodes, then |LP|
-  std::string lp_values = "target";  // target | online: the critics LP is read from (paper 4.6)
+  LpValues lp_values = LpValues::Target;  // the critics LP is read from (paper 4.6)
   int ensemble = 3;          // K: VDS's Q-functions
   int ensemble_batch = 256;  // transitions per member and update
   double ensemble_updates_per_update = 1.0;  // ensemble updates per SAC update
 };
 
-// Throws std::invalid_argument naming the option for an unknown method or an out-of-range value.
+const learner::OptionTable<CurriculumOptions>& curriculum_option_table();
+// Throws std::invalid_argument naming the option for an out-of-range value (resample_every also
+// against the episode length).
 void validate(const CurriculumOptions& options, int max_episode_steps);
 nlohmann::json to_json(const CurriculumOptions& options);
 // Throws std::runtime_error naming the field for a missing or mistyped one.

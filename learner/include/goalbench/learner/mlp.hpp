@@ -5,6 +5,8 @@
 // output layer is linear.
 #pragma once
 
+#include "goalbench/learner/enum_names.hpp"
+
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -18,6 +20,8 @@ class ByteWriter;
 class ByteReader;
 
 enum class Init { Xavier, He };
+inline constexpr EnumName<Init> kInitNames[] = {{Init::Xavier, "xavier"}, {Init::He, "he"}};
+constexpr std::span<const EnumName<Init>> enum_names(Init) { return kInitNames; }
 
 template <typename Scalar>
 class Mlp {

@@ -10,6 +10,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <random>
 #include <utility>
 #include <vector>
@@ -27,8 +28,7 @@ struct SacOptions {
   double polyak = 0.95;  // target <- polyak * target + (1 - polyak) * online, at each target update
   double initial_entropy_coef = 1.0;
   bool tune_entropy = true;   // false: the coefficient stays at initial_entropy_coef
-  double target_entropy = 0;  // used when target_entropy_set; otherwise -action_dim
-  bool target_entropy_set = false;
+  std::optional<double> target_entropy;  // unset: -action_dim
   bool clip_target = true;  // TD targets clipped to [-1 / (1 - gamma), 0], the sparse reward's range
   // The HER baselines' action_l2: the actor's loss gains action_l2 * mean(a^2) over the batch and the
   // action's components (of the policy's sampled action here), which keeps it from saturating.

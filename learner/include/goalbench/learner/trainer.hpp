@@ -9,6 +9,7 @@
 #pragma once
 
 #include "goalbench/learner/goal_selector.hpp"
+#include "goalbench/learner/options.hpp"
 #include "goalbench/learner/sac.hpp"
 #include "goalbench/tasks/env.hpp"
 
@@ -24,6 +25,15 @@
 
 namespace goalbench::learner {
 
+// How SAC's batches pick episodes: uniformly, or by Zhao & Tresp's energy-based prioritisation (in
+// proportion to trajectory_energy of the achieved goals).
+enum class ReplayPriority { Uniform, Energy };
+inline constexpr EnumName<ReplayPriority> kReplayPriorityNames[] = {{ReplayPriority::Uniform, "uniform"},
+                                                                    {ReplayPriority::Energy, "energy"}};
+constexpr std::span<const EnumName<ReplayPriority>> enum_names(ReplayPriority) { return kReplayPriorityNames; }
+
+// The options of a run; train_option_table() declares each (its range, flag and help), and the
+// defaults are the initialisers here.
 struct TrainOptions {
   std::string task;
   std::string backend = "bullet";
@@ -45,13 +55,10 @@ struct TrainOptions {
   bool checkpoint_buffer = true;    // the replay buffer goes into checkpoint.bin (exact resume)
   double random_action_prob = 0.0;  // training steps that take a uniform random action (baselines' random_eps)
   bool drop_goal_switches = false;  // never train on the step at which a new goal took effect (ablation)
-  // How SAC's batches pick episodes: "uniform", or "energy" (Zhao & Tresp's energy-based
-  // prioritisation: in proportion to trajectory_energy of the achieved goals, each step's gain
-  // clipped to energy_clip; their FetchPickAndPlace setting is 0.5).
-  std::string replay_priority = "uniform";
-  double energy_clip = 0.5;
-  SacOptions sac;
-  bool gamma_set = false;  // false: gamma = 1 - 1 / max_episode_steps
+  ReplayPriority replay_priority = ReplayPriority::Uniform;
+  double energy_clip = 0.5;  // energy prioritisation clips each step's gain (their FetchPickAndPlace: 0.5)
+  SacOptions sac;  // its gamma follows `gamma` (the Trainer sets it)
+  std::optional<double> gamma;  // SAC's discount; unset: 1 - 1 / max_episode_steps
   // The goal selector's options as its module writes them (null: the task's own goal, one per
   // episode); recorded in config.json and handed back to the selector factory on resume.
   nlohmann::json curriculum;
@@ -61,8 +68,13 @@ struct TrainOptions {
 using GoalSelectorFactory =
     std::function<std::unique_ptr<GoalSelector>(const TrainOptions&, Sac& agent, const tasks::TaskSpec& spec)>;
 
+// Every option of a run, declared once: the command line's flags, config.json and sweeps read it.
+const OptionTable<TrainOptions>& train_option_table();
+// Throws std::invalid_argument naming the first option out of its range ("--envs must be in [1, 256]").
+void validate(const TrainOptions& options);
 nlohmann::json to_json(const TrainOptions& options);
-// Throws std::runtime_error naming the field for a missing or mistyped one.
+// Throws std::runtime_error naming the field for a missing or mistyped one. Fields added after
+// earlier run directories were written read as their defaults when missing.
 TrainOptions train_options_from_json(const nlohmann::json& json);
 
 // One row of metrics.csv.
