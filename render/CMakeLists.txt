@@ -14,12 +14,16 @@ add_library(goalbench_render
   src/renderer.cpp
   src/image.cpp
   src/video.cpp
-  src/overlay.cpp
-  src/episode.cpp)
+  src/overlay.cpp)
 target_include_directories(goalbench_render PUBLIC include)
 target_include_directories(goalbench_render SYSTEM PRIVATE ${STB_EASY_FONT_DIR})
-# tasks stays public: episode.hpp's functions take a tasks::Env and a tasks::Policy.
+# The renderer draws a scene description at a world's poses: it knows physics, not tasks.
 target_link_libraries(goalbench_render
-  PUBLIC goalbench_physics goalbench_tasks
+  PUBLIC goalbench_physics
   PRIVATE goalbench_io PkgConfig::OSMESA PkgConfig::FFMPEG PNG::PNG Threads::Threads)
+
+# Episodes of a task drawn frame by frame (episode.hpp takes a tasks::Env and a tasks::Policy):
+# the one place where rendering meets tasks.
+add_library(goalbench_render_episodes src/episode.cpp)
+target_link_libraries(goalbench_render_episodes PUBLIC goalbench_render goalbench_tasks PRIVATE goalbench_io)
 

@@ -1,5 +1,8 @@
 // The caption strip: stb_easy_font's segment font (no font files), drawn on the CPU into the frame.
-#include "goalbench/render/episode.hpp"
+#include "goalbench/render/overlay.hpp"
+
+#include <array>
+#include <cstdint>
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-function"

@@ -5,6 +5,7 @@
 
 #include "goalbench/render/camera.hpp"
 #include "goalbench/render/image.hpp"
+#include "goalbench/render/overlay.hpp"
 #include "goalbench/render/renderer.hpp"
 #include "goalbench/render/video.hpp"
 #include "goalbench/tasks/episode.hpp"
@@ -56,8 +57,5 @@ std::vector<EpisodeSummary> render_episodes(tasks::Env& env, tasks::Policy& poli
 // (substeps 0, e.g. a kinematic maze).
 inline constexpr double kFallbackFrameRate = 25.0;
 double default_frame_rate(const tasks::Env& env);
-
-// A caption drawn over the top of the image: a translucent dark band, white text.
-void draw_caption(Image& image, const std::string& text);
 
 }  // namespace goalbench::render
