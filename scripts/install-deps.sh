@@ -7,7 +7,7 @@ packages=(
   libeigen3-dev libosmesa6-dev libgl-dev libpng-dev libstb-dev
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   libmujoco-dev libqhull-dev libgtest-dev libbenchmark-dev
-  nlohmann-json3-dev libcli11-dev python3-matplotlib
+  nlohmann-json3-dev libcli11-dev libyaml-cpp-dev python3-matplotlib
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -287,6 +287,80 @@ Command register_bench_render(CLI::App& bench, std::ostream& out, std::ostream& 
   return {c, [o, &out, &err] { return run_bench_render(*o, out, err); }};
 }
 
+
+Command register_sweep_run(CLI::App& sweep, std::ostream& out, std::ostream& err) {
+  auto o = std::make_shared<SweepRunOptions>();
+  CLI::App* c = sweep.add_subcommand(
+      "run", "Bring a sweep directory up to date: start the cells not started, resume the interrupted ones from "
+             "their checkpoints, retry the failed ones; skip the finished.");
+  c->add_option("file", o->file, "Sweep file (YAML; configs/ has the paper's and the suite's)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  c->add_option("--out", o->out_dir, "Sweep directory (created): DIR/sweep.json and a run directory per cell")
+      ->required();
+  c->add_option("--executor", o->executor, "local (a pool of processes here; default) or slurm (one sbatch array)")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  c->add_option("--jobs", o->jobs, "local: cells at once (default: the cores / a cell's threads)")
+      ->check(CLI::Range(1, 1024));
+  c->add_option("--scale", o->scale, "Multiply every step budget (steps, eval_every) by this (default 1)")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--only", o->only, "Only the cells that match key=value[,key=value...] (e.g. task=FetchPush-v1,seed=1)");
+  c->add_option("--retries", o->retries, "local: runs of a failed cell after its first (default 2)")
+      ->check(CLI::Range(0, 100));
+  c->add_option("--partition", o->partition, "slurm: sbatch --partition");
+  c->add_option("--time", o->time, "slurm: sbatch --time per cell (e.g. 4:00:00)");
+  c->add_option("--mem", o->mem, "slurm: sbatch --mem per cell (e.g. 4G)");
+  c->add_option("--cpus", o->cpus, "slurm: sbatch --cpus-per-task (default: a cell's threads)")->check(CLI::Range(1, 1024));
+  c->add_option("--throttle", o->throttle, "slurm: at most this many array tasks at once (sbatch --array=...%M)")
+      ->check(CLI::Range(1, 1 << 20));
+  c->footer(
+      "Each cell is an ordinary run directory (as 'goalbench train' writes it) under DIR, named <task>/<key=value,...> "
+      "from the options in which the cells differ; its output goes to its log.txt. Running the same command again "
+      "continues the sweep; a sweep file changed so that an existing cell's options would change is refused, naming "
+      "the cell (a raised step budget is allowed). Ctrl-C stops the local pool; the cells resume on the next run. "
+      "Exit 0 when every cell is done, 1 when some failed, 130 when interrupted.");
+  return {c, [o, &out, &err] { return run_sweep(*o, out, err); }};
+}
+
+Command register_sweep_status(CLI::App& sweep, std::ostream& out, std::ostream& err) {
+  auto o = std::make_shared<SweepStatusOptions>();
+  CLI::App* c = sweep.add_subcommand("status", "The state of every cell of a sweep directory (and Slurm's view of it).");
+  c->add_option("dir", o->dir, "Sweep directory")->required()->check(CLI::ExistingDirectory);
+  return {c, [o, &out, &err] { return run_sweep_status(*o, out, err); }};
+}
+
+Command register_sweep_cell(CLI::App& sweep, std::ostream& out, std::ostream& err) {
+  auto o = std::make_shared<SweepCellOptions>();
+  CLI::App* c = sweep.add_subcommand(
+      "cell", "Run one cell of a sweep directory in this process (what the executors start; a lock keeps it single).");
+  c->add_option("dir", o->dir, "Sweep directory")->required()->check(CLI::ExistingDirectory);
+  c->add_option("--cell", o->cell, "The cell's name, as sweep.json lists it")->required();
+  return {c, [o, &out, &err] { return run_sweep_cell_command(*o, out, err); }};
+}
+
+Command register_report(CLI::App& app, std::ostream& out, std::ostream& err) {
+  auto o = std::make_shared<ReportOptions>();
+  CLI::App* c = app.add_subcommand(
+      "report", "The figure grid, the tables and index.html of sweeps or folders of run directories.");
+  c->add_option("dirs", o->dirs, "Sweep directories, or folders holding run directories (e.g. results/suite)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  c->add_option("--out", o->out_dir, "Folder to write: grid.png, grid.svg, summary.md/.csv, comparisons.md/.csv, index.html")
+      ->required();
+  c->add_option("--at", o->table_steps, "Also tabulate success at these environment steps")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  c->add_option("--reach", o->reach, "The table gives each seed's first step at this success (default 0.9)")
+      ->check(CLI::Range(0.0, 1.0));
+  c->add_option("--title", o->title, "Title of the figure and the page");
+  c->footer(
+      "Runs agreeing in everything but the seed and the step budget are one configuration: mean success over seeds "
+      "with a 95% Student-t interval. Comparisons: VDIFF-R against HER (random) and each -R method against the same "
+      "method without resampling, the difference of success at the budget with a 95% Welch interval. Cells a "
+      "sweep.json lists without metrics are reported missing. Drawn by scripts/report.py (python3 with matplotlib).");
+  return {c, [o, &out, &err] { return run_report(*o, out, err); }};
+}
+
 }  // namespace
 
 int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
@@ -312,6 +386,12 @@ int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
     commands.push_back(register_plot(app, out, err));
     commands.push_back(register_render(app, backends, out, err));
     commands.push_back(register_bench_render(*bench, out, err));
+    CLI::App* sweep = app.add_subcommand("sweep", "Sweeps over training options: tasks x methods x seeds ...");
+    sweep->require_subcommand(1);
+    commands.push_back(register_sweep_run(*sweep, out, err));
+    commands.push_back(register_sweep_status(*sweep, out, err));
+    commands.push_back(register_sweep_cell(*sweep, out, err));
+    commands.push_back(register_report(app, out, err));
 
     try {
       app.parse(argc, argv);

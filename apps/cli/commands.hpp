@@ -83,6 +83,41 @@ struct TrainCommandOptions {
 };
 int run_train(const TrainCommandOptions& options, std::ostream& out, std::ostream& err);
 
+// goalbench sweep run | status | cell (apps/cli/sweep.hpp: the file, the cells, the directory).
+struct SweepRunOptions {
+  std::string file;
+  std::string out_dir;
+  std::string executor = "local";  // local | slurm
+  std::optional<int> jobs;         // local: cells at once; unset: the cores / a cell's threads
+  double scale = 1.0;              // multiplies every step budget
+  std::string only;                // key=value,... : only the cells that match
+  int retries = 2;                 // local: a failed cell is run again up to this many times
+  // slurm: passed to sbatch.
+  std::string partition, time, mem;
+  std::optional<int> cpus, throttle;
+};
+int run_sweep(const SweepRunOptions& options, std::ostream& out, std::ostream& err);
+
+struct SweepStatusOptions {
+  std::string dir;
+};
+int run_sweep_status(const SweepStatusOptions& options, std::ostream& out, std::ostream& err);
+
+struct SweepCellOptions {
+  std::string dir;
+  std::string cell;
+};
+int run_sweep_cell_command(const SweepCellOptions& options, std::ostream& out, std::ostream& err);
+
+struct ReportOptions {
+  std::vector<std::string> dirs;
+  std::string out_dir;
+  std::vector<std::int64_t> table_steps;
+  double reach = 0.9;
+  std::string title;
+};
+int run_report(const ReportOptions& options, std::ostream& out, std::ostream& err);
+
 struct EvalOptions {
   std::string run_dir;
   int episodes = 100;
@@ -114,6 +149,11 @@ int run_plot(const PlotOptions& options, std::ostream& out, std::ostream& err);
 // file is left under OUTPUT then. Returns what the script printed.
 std::string run_plot_script(const std::string& script_name, const std::filesystem::path& output,
                      const std::vector<std::string>& inputs, const std::vector<std::string>& options = {});
+
+// Runs PYTHON scripts/report.py --out TMP OPTIONS... INPUTS... into a temporary folder that then
+// replaces OUT_DIR whole (the old report stays if it fails). Returns what the script printed.
+std::string run_report_script(const std::filesystem::path& out_dir, const std::vector<std::string>& inputs,
+                              const std::vector<std::string>& options);
 
 // A free camera: each field given replaces the chosen camera's (render, bench render).
 struct FreeCameraOptions {

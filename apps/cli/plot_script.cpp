@@ -45,39 +45,25 @@ std::string last_line(const fs::path& log) {
   return last;
 }
 
-}  // namespace
-
-std::string run_plot_script(const std::string& script_name, const fs::path& output, const std::vector<std::string>& inputs,
-                     const std::vector<std::string>& options) {
+// Runs PYTHON scripts/<script_name> ARGS... with its output in LOG; returns what it printed.
+// Throws std::runtime_error "<what> failed: 'COMMAND' why" if it cannot run or fails.
+std::string run_python_script(const std::string& what, const std::string& script_name, const std::vector<std::string>& arguments,
+                              const fs::path& log) {
   const char* python_env = std::getenv("GOALBENCH_PYTHON");
   const std::string python = python_env && *python_env ? python_env : "/usr/bin/python3";
   const fs::path script = fs::path(GOALBENCH_SCRIPTS_DIR) / script_name;
-  // The temporary keeps the extension: matplotlib picks the format from it.
-  io::AtomicFile image(output, io::TemporaryName::kKeepsExtension);
-  const fs::path& tmp = image.temporary();
-  const fs::path log = output.string() + ".log";
-
-  std::vector<std::string> args{python, script.string(), "--out", tmp.string()};
-  args.insert(args.end(), options.begin(), options.end());
-  args.insert(args.end(), inputs.begin(), inputs.end());
+  std::vector<std::string> args{python, script.string()};
+  args.insert(args.end(), arguments.begin(), arguments.end());
   std::string command;
   for (const auto& a : args) {
     if (!command.empty()) command += ' ';
     command += shell_quote(a);
   }
-
-  // The image's temporary goes with `image` unless it was committed.
-  auto cleanup = [&] {
+  auto fail = [&](const std::string& why) {
     std::error_code ec;
     fs::remove(log, ec);
+    throw std::runtime_error(what + " failed: '" + command + "' " + why);
   };
-  auto fail = [&](const std::string& why) {
-    cleanup();
-    std::error_code ignored;
-    fs::remove(output, ignored);  // a plot of earlier data would not match the new files
-    throw std::runtime_error("plot failed: '" + command + "' " + why);
-  };
-
   std::error_code ec;
   if (!fs::is_regular_file(script, ec)) fail("cannot run: no script '" + script.string() + "'");
 
@@ -107,15 +93,65 @@ std::string run_plot_script(const std::string& script_name, const fs::path& outp
     fail(code == 127 && printed.empty() ? "cannot run: exit status 127 (no such program?)"
                                         : "exited with status " + std::to_string(code) + detail);
   }
-  const auto size = fs::file_size(tmp, ec);  // the temporary exists from the start: empty is nothing written
-  if (ec || size == 0) fail("wrote no image" + detail);
+  std::string text = read_text(log);
+  fs::remove(log, ec);
+  return text;
+}
+
+}  // namespace
+
+std::string run_plot_script(const std::string& script_name, const fs::path& output, const std::vector<std::string>& inputs,
+                            const std::vector<std::string>& options) {
+  // The temporary keeps the extension: matplotlib picks the format from it.
+  io::AtomicFile image(output, io::TemporaryName::kKeepsExtension);
+  std::vector<std::string> args{"--out", image.temporary().string()};
+  args.insert(args.end(), options.begin(), options.end());
+  args.insert(args.end(), inputs.begin(), inputs.end());
+  auto fail = [&](const std::string& why) {
+    std::error_code ignored;
+    fs::remove(output, ignored);  // a plot of earlier data would not match the new files
+    throw std::runtime_error(why);
+  };
+  std::string text;
+  try {
+    text = run_python_script("plot", script_name, args, output.string() + ".log");
+  } catch (const std::runtime_error& e) {
+    fail(e.what());
+  }
+  std::error_code ec;
+  const auto size = fs::file_size(image.temporary(), ec);  // the temporary exists from the start: empty is nothing written
+  if (ec || size == 0) fail("plot failed: " + script_name + " wrote no image");
   try {
     image.commit();
   } catch (const std::runtime_error& e) {
-    fail(std::string("ran, but ") + e.what());
+    fail(std::string("plot failed: it ran, but ") + e.what());
   }
-  std::string text = read_text(log);
-  cleanup();
+  return text;
+}
+
+std::string run_report_script(const fs::path& out_dir, const std::vector<std::string>& inputs,
+                              const std::vector<std::string>& options) {
+  // Written into a temporary folder beside OUT, which then replaces OUT whole: a failed or killed
+  // report leaves the previous one as it was.
+  const fs::path dir = fs::absolute(out_dir).lexically_normal();
+  const std::string suffix = ".tmp." + std::to_string(::getpid());
+  const fs::path tmp = dir.string() + suffix, old = dir.string() + ".old" + suffix;
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp);
+  std::vector<std::string> args{"--out", tmp.string()};
+  args.insert(args.end(), options.begin(), options.end());
+  args.insert(args.end(), inputs.begin(), inputs.end());
+  std::string text;
+  try {
+    text = run_python_script("report", "report.py", args, tmp.string() + ".log");
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  if (fs::exists(dir)) fs::rename(dir, old);
+  fs::rename(tmp, dir);
+  fs::remove_all(old, ec);
   return text;
 }
 
