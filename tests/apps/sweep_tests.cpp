@@ -306,7 +306,9 @@ TEST_F(Sweeps, TheShippedSweepsAreThePapersGrids) {
     std::int64_t want = 0;
     if (task.starts_with("Fetch")) want = 500000;
     if (task.starts_with("Hand")) want = task.starts_with("HandManipulatePen") ? 4000000 : 1000000;
-    if (want) EXPECT_EQ(steps, want) << c.name;
+    if (want) {
+      EXPECT_EQ(steps, want) << c.name;
+    }
   }
 }
 
