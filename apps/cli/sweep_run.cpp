@@ -159,6 +159,18 @@ int run_sweep_cell(const fs::path& dir, const std::string& cell, std::ostream& l
   const fs::path run = cell_dir(dir, cell);
   try {
     std::unique_ptr<learner::Trainer> trainer;
+    // Committed results keep config.json and metrics.csv, not checkpoints: such a cell is done if
+    // its metrics reach the budget, and cannot be continued without losing them otherwise.
+    if (fs::exists(run / "config.json") && !fs::exists(run / "checkpoint.bin") && metrics_env_steps(run) > 0) {
+      if (metrics_env_steps(run) < options.steps)
+        throw std::runtime_error((run / "metrics.csv").string() + " has rows to " + std::to_string(metrics_env_steps(run)) +
+                                 " steps but there is no checkpoint.bin to continue from; the cell is left as it is");
+      record.env_steps = metrics_env_steps(run);
+      record.state = CellState::Done;
+      write_cell_record(dir, record);
+      log << "goalbench: " << cell << " is done (its metrics reach " << record.env_steps << " steps)\n";
+      return 0;
+    }
     if (fs::exists(run / "config.json")) {
       trainer = learner::Trainer::resume(run.string(), options.steps, curriculum::selector_factory());
       log << "goalbench: resuming " << cell << " at " << trainer->env_steps() << " of " << options.steps

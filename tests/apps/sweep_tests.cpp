@@ -186,7 +186,7 @@ TEST_F(Sweeps, ACellIsTheRunGoalbenchTrainMakesWithTheSameOptions) {
 TEST_F(Sweeps, ARaisedBudgetResumesEachCellFromItsCheckpointExactly) {
   TempDir dir("sweep_resume");
   const auto file = [](int steps) {
-    return "defaults: {task: FetchReach-v1, steps: " + std::to_string(steps) +
+    return "name: resume\ndefaults: {task: FetchReach-v1, steps: " + std::to_string(steps) +
            ", eval_every: 250, eval_episodes: 3, hidden: [32, 32], batch_size: 32}\ngrid:\n  seed: [4]\n";
   };
   write(dir / "whole.yaml", file(750));
@@ -203,6 +203,21 @@ TEST_F(Sweeps, ARaisedBudgetResumesEachCellFromItsCheckpointExactly) {
       << read(cell / "log.txt");
   EXPECT_EQ(metrics(cell), metrics(dir / "b" / "FetchReach-v1" / "default"));
   EXPECT_EQ(read(cell / "policy.bin"), read(dir / "b" / "FetchReach-v1" / "default" / "policy.bin"));
+  // Committed results (config.json and metrics.csv, no checkpoint, no record): the finished cell
+  // is done, not run again; one short of its budget is refused, its metrics kept.
+  fs::copy(dir / "b", dir / "clone", fs::copy_options::recursive);
+  fs::remove_all(dir / "clone" / ".sweep");
+  fs::remove(dir / "clone" / "FetchReach-v1" / "default" / "checkpoint.bin");
+  const std::string kept = read(dir / "clone" / "FetchReach-v1" / "default" / "metrics.csv");
+  EXPECT_EQ(run({"sweep", "run", (dir / "whole.yaml").string(), "--out", (dir / "clone").string()}).code, 0);
+  EXPECT_EQ(read(dir / "clone" / "FetchReach-v1" / "default" / "metrics.csv"), kept);
+  write(dir / "more.yaml", file(1000));
+  const auto more = run({"sweep", "run", (dir / "more.yaml").string(), "--out", (dir / "clone").string(),
+                         "--retries", "0"});
+  EXPECT_EQ(more.code, 1) << more.err;
+  EXPECT_NE(read(dir / "clone" / "FetchReach-v1" / "default" / "log.txt").find("no checkpoint.bin"), std::string::npos)
+      << read(dir / "clone" / "FetchReach-v1" / "default" / "log.txt") << more.err;
+  EXPECT_EQ(read(dir / "clone" / "FetchReach-v1" / "default" / "metrics.csv"), kept);
   // A cell left "running" by a killed process (no lock held) counts as interrupted: pending.
   CellRecord stale = *read_cell_record(dir / "a", "FetchReach-v1/default");
   stale.state = CellState::Running;
