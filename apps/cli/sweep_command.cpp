@@ -19,6 +19,7 @@
 #include <cstring>
 #include <fstream>
 #include <iomanip>
+#include <iostream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -198,9 +199,12 @@ int run_local(const SweepRunOptions& o, const Sweep& sweep, std::vector<CellReco
   }
   const auto started = std::chrono::steady_clock::now();
   double last_print = -1;
+  // A line every few seconds on a terminal; in a log, one a minute and one per finished cell.
+  const bool terminal = &err == &std::cerr && ::isatty(STDERR_FILENO);
+  const double every = terminal ? 2.0 : 60.0;
   auto progress = [&](bool force) {
     const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    if (!force && now - last_print < 2.0) return;
+    if (!force && now - last_print < every) return;
     last_print = now;
     std::int64_t steps = 0;
     for (std::size_t i : selected)
@@ -208,7 +212,9 @@ int run_local(const SweepRunOptions& o, const Sweep& sweep, std::vector<CellReco
                                                     ? records[i].total_steps
                                                     : metrics_env_steps(cell_dir(dir, sweep.cells[i].name)));
     const double rate = now > 0 ? static_cast<double>(steps - at_start) / now : 0.0;
-    const Counts c = count(records);
+    std::vector<CellRecord> these;
+    for (std::size_t i : selected) these.push_back(records[i]);
+    const Counts c = count(these);
     err << "sweep " << sweep.name << ": " << c.done << " done, " << c.running << " running, " << c.failed
         << " failed, " << c.pending << " pending  " << std::fixed << std::setprecision(0) << rate
         << " steps/s  left " << format_duration(rate > 0 ? static_cast<double>(total - steps) / rate : NAN)
