@@ -322,6 +322,19 @@ Command register_sweep_run(CLI::App& sweep, std::ostream& out, std::ostream& err
   return {c, [o, &out, &err] { return run_sweep(*o, out, err); }};
 }
 
+Command register_sweep_plan(CLI::App& sweep, std::ostream& out, std::ostream& err) {
+  auto o = std::make_shared<SweepPlanOptions>();
+  CLI::App* c = sweep.add_subcommand(
+      "plan", "What a sweep costs: cells, env steps and core-hours per task family, on this machine and a cluster.");
+  c->add_option("file", o->file, "Sweep file")->required()->check(CLI::ExistingFile);
+  c->add_option("--costs", o->costs, "Table of measured training speeds (default: configs/costs.yaml)")
+      ->check(CLI::ExistingFile);
+  c->add_option("--scale", o->scale, "As sweep run's --scale")->check(CLI::PositiveNumber);
+  c->add_option("--nodes", o->nodes, "Cluster nodes (default 64)")->check(CLI::Range(1, 1 << 20));
+  c->add_option("--cores-per-node", o->cores_per_node, "Cores per node (default 32)")->check(CLI::Range(1, 1 << 16));
+  return {c, [o, &out, &err] { return run_sweep_plan(*o, out, err); }};
+}
+
 Command register_sweep_status(CLI::App& sweep, std::ostream& out, std::ostream& err) {
   auto o = std::make_shared<SweepStatusOptions>();
   CLI::App* c = sweep.add_subcommand("status", "The state of every cell of a sweep directory (and Slurm's view of it).");
@@ -390,6 +403,7 @@ int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
     sweep->require_subcommand(1);
     commands.push_back(register_sweep_run(*sweep, out, err));
     commands.push_back(register_sweep_status(*sweep, out, err));
+    commands.push_back(register_sweep_plan(*sweep, out, err));
     commands.push_back(register_sweep_cell(*sweep, out, err));
     commands.push_back(register_report(app, out, err));
 

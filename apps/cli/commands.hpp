@@ -98,6 +98,14 @@ struct SweepRunOptions {
 };
 int run_sweep(const SweepRunOptions& options, std::ostream& out, std::ostream& err);
 
+struct SweepPlanOptions {
+  std::string file;
+  std::string costs;  // empty: configs/costs.yaml of the source tree
+  double scale = 1.0;
+  int nodes = 64, cores_per_node = 32;
+};
+int run_sweep_plan(const SweepPlanOptions& options, std::ostream& out, std::ostream& err);
+
 struct SweepStatusOptions {
   std::string dir;
 };

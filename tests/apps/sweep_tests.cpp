@@ -290,6 +290,29 @@ TEST_F(Sweeps, TheReportGivesEachConfigurationsMeanOverSeedsAndNamesTheMissingCe
   EXPECT_NE(r.out.find("MazeA-v0/method=vdiff-r,seed=2: pending, not started"), std::string::npos) << r.out;
 }
 
+TEST_F(Sweeps, ThePlanIsTheBudgetsOverTheMeasuredSpeeds) {
+  TempDir dir("sweep_plan");
+  write(dir / "s.yaml", "grid:\n  task: [FetchPush-v1, MazeA-v0]\n  method: [random, vdiff-r]\n  steps: [360000]\n");
+  write(dir / "costs.yaml", "machine: test\nthreads_per_run: 2\nenv_steps_per_second: {Fetch: 100, Maze: 200}\n"
+                            "method_cost: {vdiff-r: 1.5}\n");
+  const auto r = run({"sweep", "plan", (dir / "s.yaml").string(), "--costs", (dir / "costs.yaml").string(), "--nodes",
+                      "1", "--cores-per-node", "4"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  // Fetch: 360000 / 100 s = 1 h, x 2 threads, x (1 + 1.5) for the two methods = 5 core-hours;
+  // the maze half of that: 2.5. In all 7.5 core-hours, 3.75 h on 2 cores; on 4 cores 1.9 h, but
+  // the longest cell (Fetch vdiff-r) takes 1.5 h alone.
+  EXPECT_NE(r.out.find("Fetch       2    7.2e+05         5.0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Maze        2    7.2e+05         2.5"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("4 cells, 1.44e+06 env steps, 7.5 core-hours; on this machine (2 cores): 3.8 hours; on 1 "
+                       "nodes of 4 cores: 1.9 hours (the longest cell: 1.5)"),
+            std::string::npos)
+      << r.out;
+  write(dir / "bad.yaml", "machine: test\nenv_steps_per_second: {Panda: 100}\n");
+  const auto bad = run({"sweep", "plan", (dir / "s.yaml").string(), "--costs", (dir / "bad.yaml").string()});
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("no speed for FetchPush-v1"), std::string::npos) << bad.err;
+}
+
 // The shipped sweeps read, and are the paper's grids: 17 tasks x 6 methods x 6 seeds (Figures 4
 // and 6), 12 tasks x 5 values of R x 3 seeds (Figure 7), 17 tasks x 2 value sources x 6 seeds
 // (Figure 8); the suite: 17 tasks x 3 seeds.
