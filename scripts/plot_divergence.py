@@ -2,8 +2,8 @@
 """Plot the open-loop divergence of `goalbench compare --out DIR` against time.
 
 Reads DIR/divergence_<task>.csv files (columns: t, then <backend>_mean,<backend>_max per backend)
-and draws one line pair per task/backend: the mean over episodes solid, the max dashed, in the
-same colour. Needs matplotlib (Debian: python3-matplotlib, so run it with /usr/bin/python3).
+and draws one small panel per task (four to a row), one colour per backend in every panel: the
+mean over episodes solid, the max dashed; one legend for all the panels. Needs matplotlib (Debian: python3-matplotlib, so run it with /usr/bin/python3).
 
     /usr/bin/python3 scripts/plot_divergence.py --out DIR/divergence.png DIR/divergence_*.csv
 """
@@ -74,30 +74,42 @@ def main(argv):
         print(f"plot_divergence.py: error: {e}", file=sys.stderr)
         return 1
 
+    import math
+
     from matplotlib.lines import Line2D
 
-    fig, ax = plt.subplots(figsize=(11, 5.5))
+    n = len(data)
+    cols = min(4, n)
+    rows = math.ceil(n / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.4 * cols, 2.6 * rows + 0.8), squeeze=False)
     colours = plt.rcParams["axes.prop_cycle"].by_key().get("color", ["C0"])
-    handles = []
-    k = 0
-    for task, series in data:
+    labels = []
+    for _, series in data:
+        for label, *_ in series:
+            if label not in labels:
+                labels.append(label)
+    colour_of = {label: colours[i % len(colours)] for i, label in enumerate(labels)}
+    for i, (task, series) in enumerate(data):
+        ax = axes[i // cols][i % cols]
         for label, tm, vm, tx, vx in series:
-            colour = colours[k % len(colours)]
-            k += 1
-            zero = all(v == 0.0 for v in vm + vx)
-            name = f"{task} / {label}" + (" (0 throughout)" if zero else "")
-            (line,) = ax.plot(tm, vm, color=colour, linestyle="-", linewidth=1.6, label=name)
-            ax.plot(tx, vx, color=colour, linestyle="--", linewidth=1.2)
-            handles.append(line)
+            ax.plot(tm, vm, color=colour_of[label], linestyle="-", linewidth=1.4)
+            ax.plot(tx, vx, color=colour_of[label], linestyle="--", linewidth=1.0)
+        ax.set_title(task, fontsize=9)
+        ax.grid(True, alpha=0.3)
+        ax.set_ylim(bottom=0.0)
+        ax.tick_params(labelsize=7)
+    for j in range(n, rows * cols):
+        axes[j // cols][j % cols].axis("off")
+    for ax in axes[-1]:
+        ax.set_xlabel("env step t (0 = at reset)", fontsize=8)
+    for row in axes:
+        row[0].set_ylabel("goal distance (m)", fontsize=8)
+    handles = [Line2D([], [], color=colour_of[label], linewidth=2, label=label) for label in labels]
     handles += [Line2D([], [], color="black", linestyle="-", label="mean over episodes"),
                 Line2D([], [], color="black", linestyle="--", label="max over episodes")]
-    ax.set_xlabel("env step t (0 = at reset)")
-    ax.set_ylabel("achieved-goal distance to the reference (m)")
-    ax.set_title(args.title)
-    ax.grid(True, alpha=0.3)
-    ax.set_ylim(bottom=0.0)
-    ax.legend(handles=handles, fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
-    fig.tight_layout()
+    fig.legend(handles=handles, loc="lower center", ncol=min(len(handles), 6), fontsize=8, frameon=False)
+    fig.suptitle(args.title, fontsize=11)
+    fig.tight_layout(rect=(0, 0.07 if rows > 1 else 0.12, 1, 0.96))
     try:
         fig.savefig(args.out, format="png", dpi=110)
     except OSError as e:
