@@ -304,7 +304,7 @@ Command register_sweep_run(CLI::App& sweep, std::ostream& out, std::ostream& err
       ->check(CLI::Range(1, 1024));
   c->add_option("--scale", o->scale, "Multiply every step budget (steps, eval_every) by this (default 1)")
       ->check(CLI::PositiveNumber);
-  c->add_option("--only", o->only, "Only the cells that match key=value[,key=value...] (e.g. task=FetchPush-v1,seed=1)");
+  c->add_option("--only", o->only, "Only the cells that match key=value[,key=value...], a value may list alternatives a|b (e.g. task=FetchPush-v1|MazeA-v0,seed=1)");
   c->add_option("--retries", o->retries, "local: runs of a failed cell after its first (default 2)")
       ->check(CLI::Range(0, 100));
   c->add_option("--partition", o->partition, "slurm: sbatch --partition");

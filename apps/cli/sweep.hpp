@@ -46,8 +46,9 @@ Sweep read_sweep(const std::string& path, double scale = 1.0);
 // discount from the episode length unless the cell sets it). Throws naming what is wrong.
 learner::TrainOptions cell_options(const nlohmann::json& params);
 
-// A cell expression of --only: "key=value" terms joined by ',' (all must hold), e.g.
-// "task=FetchPush-v1,seed=1"; keys as in sweep files, values compared as the cell's.
+// A cell expression of --only: "key=value" terms joined by ',' (all must hold), a value of
+// alternatives joined by '|' (any), e.g. "task=FetchPush-v1|HandReach-v0,seed=1"; keys as in
+// sweep files, values compared as the cell's.
 bool cell_matches(const SweepCell& cell, const std::string& expression);
 
 enum class CellState { Pending, Running, Done, Failed };

@@ -353,8 +353,12 @@ bool cell_matches(const SweepCell& cell, const std::string& expression) {
     const auto eq = term.find('=');
     if (eq == std::string::npos) throw std::runtime_error("--only '" + expression + "': a term is key=value");
     const std::string name = resolve_key(term.substr(0, eq), "--only");
-    const std::string value = term.substr(eq + 1);
-    if (!cell.params.contains(name) || text_of(cell.params[name]) != value) return false;
+    if (!cell.params.contains(name)) return false;
+    // value|value|...: any of them.
+    std::string values(1, '|'), value(1, '|');
+    values.append(term, eq + 1).push_back('|');
+    value.append(text_of(cell.params[name])).push_back('|');
+    if (values.find(value) == std::string::npos) return false;
   }
   return true;
 }

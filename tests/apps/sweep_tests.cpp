@@ -13,6 +13,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 namespace goalbench::cli {
 namespace {
@@ -348,6 +349,36 @@ TEST_F(Sweeps, TheShippedSweepsAreThePapersGrids) {
       EXPECT_EQ(steps, want) << c.name;
     }
   }
+}
+
+// Every paper sweep runs end to end at --scale 0.002 and its report renders, on a slice of each
+// grid (the whole grids at this scale take hours here: each of their cells still evaluates 50
+// times, 50 episodes each): a task of each family with VDIFF-R (Figure 4), every method without
+// HER on one maze (Figure 6), every R of Figure 7 on one task, both value sources of Figure 8.
+TEST_F(Sweeps, ThePapersSweepsRunTinyAndTheirReportRenders) {
+  TempDir dir("sweep_paper_smoke");
+  const fs::path configs = fs::path(GOALBENCH_TEST_SOURCE_DIR) / "configs" / "paper";
+  const std::vector<std::tuple<std::string, std::string, std::size_t>> slices = {
+      {"fig4-her.yaml", "seed=1,method=vdiff-r,task=FetchPush-v1|HandReach-v0|PandaStack-v3|MazeA-v0", 4},
+      {"fig6-no-her.yaml", "seed=1,task=MazeB-v0", 6},
+      {"fig7-resample-R.yaml", "seed=1,task=FetchSlide-v1", 5},
+      {"fig8-target-values.yaml", "seed=1,task=PandaFlip-v3", 2}};
+  std::vector<std::string> report = {"report"};
+  for (const auto& [file, only, cells] : slices) {
+    const fs::path out = dir / file;
+    const auto r = run({"sweep", "run", (configs / file).string(), "--out", out.string(), "--scale", "0.002", "--only",
+                        only, "--jobs", "2"});
+    ASSERT_EQ(r.code, 0) << file << ": " << r.err;
+    EXPECT_NE(r.out.find(std::to_string(cells) + " done, 0 failed, 0 pending"), std::string::npos) << file << r.out;
+    report.push_back(out.string());
+  }
+  report.insert(report.end(), {"--out", (dir / "report").string()});
+  const auto r = run(report);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string summary = read(dir / "report" / "summary.md");
+  for (const char* task : {"FetchPush-v1", "FetchSlide-v1", "HandReach-v0", "PandaStack-v3", "PandaFlip-v3", "MazeB-v0"})
+    EXPECT_NE(summary.find("| " + std::string(task) + " |"), std::string::npos) << task;
+  EXPECT_GT(fs::file_size(dir / "report" / "grid.png"), 10000u);
 }
 
 }  // namespace
