@@ -236,7 +236,8 @@ int run_local(const SweepRunOptions& o, const Sweep& sweep, std::vector<CellReco
     const pid_t pid = ::waitpid(-1, &status, WNOHANG);
     if (pid <= 0) {
       progress(false);
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      // A finished cell is noticed within 20 ms: next to a cell of seconds that is ~1%, of minutes nothing.
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
       continue;
     }
     const auto it = running.find(pid);
