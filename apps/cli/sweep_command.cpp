@@ -94,7 +94,7 @@ void write_sweep_json(const fs::path& dir, const Sweep& sweep, const std::vector
                      {"message", r.message}});
   }
   const nlohmann::json j = {{"sweep", sweep.name},
-                            {"file", fs::absolute(sweep.file).string()},
+                            {"file", sweep.file},  // as given: results committed from a clone name it the same way
                             {"scale", sweep.scale},
                             {"cells", cells}};
   io::atomic_write(dir / "sweep.json", j.dump(2) + "\n");
