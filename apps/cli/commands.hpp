@@ -17,6 +17,9 @@
 
 namespace goalbench::cli {
 
+// "100000,200000": the steps of a table's columns, as the plotting scripts take them.
+std::string join_steps(const std::vector<std::int64_t>& steps);
+
 // Prints rows as columns: the first left-aligned, the others right-aligned, two spaces apart.
 void print_aligned(std::ostream& out, const std::vector<std::vector<std::string>>& rows);
 // V with `decimals` digits after the point (std::fixed); "-", the tables' mark for no number, for

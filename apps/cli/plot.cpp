@@ -19,14 +19,7 @@ int run_plot(const PlotOptions& o, std::ostream& out, std::ostream&) {
     throw std::runtime_error("cannot write '" + o.out + "': no folder '" + output.parent_path().string() + "'");
   std::vector<std::string> options;
   if (!o.title.empty()) options = {"--title", o.title};
-  if (!o.table_steps.empty()) {
-    std::string steps;
-    for (std::int64_t s : o.table_steps) {
-      if (!steps.empty()) steps += ',';
-      steps += std::to_string(s);
-    }
-    options.insert(options.end(), {"--at", steps});
-  }
+  if (!o.table_steps.empty()) options.insert(options.end(), {"--at", join_steps(o.table_steps)});
   if (o.reach) options.insert(options.end(), {"--reach", std::to_string(*o.reach)});
   out << run_plot_script("plot_learning.py", output, o.run_dirs, options);
   out << "wrote " << o.out << '\n';

@@ -12,14 +12,7 @@ int run_report(const ReportOptions& o, std::ostream& out, std::ostream&) {
   if (ec || !fs::is_directory(o.out_dir)) throw std::runtime_error("cannot create the report folder '" + o.out_dir + "'");
   std::vector<std::string> options = {"--reach", std::to_string(o.reach)};
   if (!o.title.empty()) options.insert(options.end(), {"--title", o.title});
-  if (!o.table_steps.empty()) {
-    std::string steps;
-    for (std::int64_t s : o.table_steps) {
-      if (!steps.empty()) steps += ',';
-      steps += std::to_string(s);
-    }
-    options.insert(options.end(), {"--at", steps});
-  }
+  if (!o.table_steps.empty()) options.insert(options.end(), {"--at", join_steps(o.table_steps)});
   std::string source;
   for (const std::string& d : o.dirs)
     if (fs::exists(fs::path(d) / "sweep.json")) {

@@ -40,14 +40,6 @@ std::string goalbench_exe() {
   return fs::read_symlink("/proc/self/exe").string();
 }
 
-std::string format_duration(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  const auto s = static_cast<long long>(seconds + 0.5);
-  std::ostringstream out;
-  out << s / 3600 << ':' << std::setw(2) << std::setfill('0') << (s / 60) % 60 << ':' << std::setw(2) << s % 60;
-  return out.str();
-}
-
 // Whether a process holds the cell's lock now (it is running somewhere on this file system).
 bool cell_is_locked(const fs::path& dir, const std::string& cell) {
   const fs::path path = cell_record_path(dir, cell).replace_extension(".lock");
@@ -217,7 +209,7 @@ int run_local(const SweepRunOptions& o, const Sweep& sweep, std::vector<CellReco
     const Counts c = count(these);
     err << "sweep " << sweep.name << ": " << c.done << " done, " << c.running << " running, " << c.failed
         << " failed, " << c.pending << " pending  " << std::fixed << std::setprecision(0) << rate
-        << " steps/s  left " << format_duration(rate > 0 ? static_cast<double>(total - steps) / rate : NAN)
+        << " steps/s  left " << learner::format_duration(rate > 0 ? static_cast<double>(total - steps) / rate : NAN)
         << std::defaultfloat << '\n';
   };
 

@@ -33,4 +33,13 @@ std::string fixed(double v, int decimals) {
   return s.str();
 }
 
+std::string join_steps(const std::vector<std::int64_t>& steps) {
+  std::string text;
+  for (std::int64_t s : steps) {
+    if (!text.empty()) text += ',';
+    text += std::to_string(s);
+  }
+  return text;
+}
+
 }  // namespace goalbench::cli

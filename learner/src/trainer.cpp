@@ -183,14 +183,6 @@ void parallel_for(int n, int threads, F&& f) {
     if (e) std::rethrow_exception(e);
 }
 
-std::string format_duration(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  const auto s = static_cast<long long>(seconds + 0.5);
-  std::ostringstream out;
-  out << s / 3600 << ':' << std::setw(2) << std::setfill('0') << (s / 60) % 60 << ':' << std::setw(2) << s % 60;
-  return out.str();
-}
-
 std::string csv_row(const EvalRow& r) {
   std::ostringstream out;
   out << std::setprecision(10) << r.env_steps << ',' << r.updates << ',' << r.wall_seconds << ',' << r.success_rate << ','
@@ -236,6 +228,14 @@ TrainOptions read_run_config(const std::string& run_dir) {
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(path + ": " + e.what());
   }
+}
+
+std::string format_duration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const auto s = static_cast<long long>(seconds + 0.5);
+  std::ostringstream out;
+  out << s / 3600 << ':' << std::setw(2) << std::setfill('0') << (s / 60) % 60 << ':' << std::setw(2) << s % 60;
+  return out.str();
 }
 
 struct Trainer::Collected {

@@ -160,6 +160,9 @@ class Trainer {
   std::function<void(const EvalRow&)> evaluation_hook_;
 };
 
+// H:MM:SS, rounded to the second; "?" for a negative or unknown time (progress lines' "left").
+std::string format_duration(double seconds);
+
 // The agent's deterministic policy (its mean action), referring to the agent (which must outlive it).
 std::unique_ptr<tasks::Policy> agent_policy(const Sac& agent);
 // A trained policy read from a run directory's policy.bin: deterministic (the mean action).
