@@ -292,22 +292,39 @@ std::pair<int, std::string> capture(const std::string& command) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 1, text};
 }
 
+std::map<std::string, std::string> slurm_states(const fs::path& dir);
+
+// Whether Slurm still holds a task in this state to run (or running): not one it has finished with.
+bool slurm_queued(const std::string& state) {
+  static const std::set<std::string> finished = {"BOOT_FAIL", "CANCELLED", "COMPLETED", "DEADLINE",     "FAILED",
+                                                 "NODE_FAIL", "OUT_OF_MEMORY", "PREEMPTED", "TIMEOUT"};
+  return !finished.contains(state);
+}
+
 int run_slurm(const SweepRunOptions& o, const Sweep& sweep, std::vector<CellRecord>& records,
               const std::vector<std::size_t>& selected, std::ostream& out, std::ostream& err) {
   const fs::path dir = fs::absolute(o.out_dir);
   std::vector<std::string> cells;
-  int widest = 1;
+  int widest = 1, busy = 0;
+  const auto queued = slurm_states(dir);
   for (std::size_t i : selected) {
     if (records[i].state == CellState::Done) continue;
-    if (records[i].state == CellState::Running)
-      throw std::runtime_error("the cell " + records[i].name + " is running; wait for it (goalbench sweep status " +
-                               o.out_dir + ") before resubmitting");
+    // A cell running (its lock held) or still queued in Slurm is skipped, not refused: so the same
+    // command resubmits the interrupted cells while others of the sweep run or wait.
+    if (const auto q = queued.find(records[i].name);
+        records[i].state == CellState::Running || (q != queued.end() && slurm_queued(q->second))) {
+      ++busy;
+      continue;
+    }
     cells.push_back(sweep.cells[i].name);
     widest = std::max(widest, threads_of(cell_options(sweep.cells[i].params)));
     fs::create_directories(cell_dir(dir, sweep.cells[i].name));
   }
+  if (busy > 0)
+    err << "sweep " << sweep.name << ": " << busy << " cells running or queued in Slurm are not submitted again\n";
   if (cells.empty()) {
-    out << "sweep " << sweep.name << ": every cell is done, nothing to submit\n";
+    out << "sweep " << sweep.name << ": " << (busy > 0 ? "every cell is done, running or queued" : "every cell is done")
+        << ", nothing to submit\n";
     return 0;
   }
   const fs::path slurm = dir / ".sweep" / "slurm";
@@ -346,11 +363,11 @@ int run_slurm(const SweepRunOptions& o, const Sweep& sweep, std::vector<CellReco
   io::atomic_write(slurm / "jobs.json", jobs.dump(2) + "\n");
   out << "sweep " << sweep.name << ": submitted array job " << job << " (" << cells.size() << " cells) from "
       << script.string() << "; 'goalbench sweep status " << o.out_dir << "' follows it\n";
-  (void)err;
   return 0;
 }
 
-// Slurm's view of the sweep's jobs: cell -> its array task's state (PENDING, RUNNING ...), from squeue.
+// Slurm's view of the sweep's jobs: cell -> its latest array task's state (PENDING, RUNNING,
+// CANCELLED ...), from squeue.
 std::map<std::string, std::string> slurm_states(const fs::path& dir) {
   std::map<std::string, std::string> states;
   const fs::path jobs_file = dir / ".sweep" / "slurm" / "jobs.json";
@@ -358,7 +375,9 @@ std::map<std::string, std::string> slurm_states(const fs::path& dir) {
   for (const auto& job : read_json_file(jobs_file)) {
     const std::string id = job.at("job").get<std::string>();
     const auto cells = job.at("cells").get<std::vector<std::string>>();
-    const auto [rc, text] = capture("squeue -h -r -j " + shell_quote(id) + " -o '%i %T' 2>/dev/null");
+    // -t all: a finished task's state too (CANCELLED, TIMEOUT ...: why its cell is pending) while
+    // slurmctld keeps it (MinJobAge); a later job's state of a resubmitted cell overrides it.
+    const auto [rc, text] = capture("squeue -h -r -t all -j " + shell_quote(id) + " -o '%i %T' 2>/dev/null");
     if (rc != 0) continue;
     std::istringstream lines(text);
     std::string task, state;
