@@ -4,9 +4,10 @@
 #   a. a tiny grid (2 tasks x 2 methods x 2 seeds) through Slurm and through the local executor:
 #      every cell's config.json and policy.bin byte-identical, metrics.csv identical but for the
 #      wall-clock columns; `sweep status` shows Slurm's PENDING/RUNNING while cells are queued;
-#   b. a longer cell cancelled mid-run (scancel ARRAYID_TASK): `sweep status` shows it not done,
-#      the same `sweep run` resubmits it, and its metrics.csv (no row lost, none twice), config.json
-#      and policy.bin equal the same cell run by the local executor;
+#   b. of two longer cells run one at a time, the first cancelled mid-run (scancel ARRAYID_TASK):
+#      `sweep status` shows it pending (Slurm CANCELLED); the same `sweep run`, while the other
+#      runs, resubmits it alone, and once more submits nothing; both cells' metrics.csv (no row
+#      lost, none twice), config.json and policy.bin equal those of the local executor;
 #   c. Slurm stopped: no slurmctld, slurmd, munged, slurmstepd or cell of this test left.
 # Usage: sweep_slurm.sh GOALBENCH_EXE SOURCE_DIR. Exits 0 on success, 77 (skipped) where it cannot
 # run (not root and no passwordless sudo), 1 on any failure; the trap prints the Slurm and cell logs
@@ -46,6 +47,7 @@ show_logs() {
   squeue -a -r -t all -o '%i %A %T %r %M' >&2 2>&1 || true
   for f in "$GOALBENCH_SLURM_DIR"/log/*.log "$TMP"/*/.sweep/slurm/logs/*.out "$TMP"/*/*/*/log.txt; do
     [[ -s $f ]] || continue
+    [[ $f == */log.txt ]] && grep -q ' done at [0-9]* environment steps$' "$f" && continue  # finished cells
     echo "---- last lines of $f" >&2
     tail -n 12 "$f" >&2
   done
@@ -168,7 +170,7 @@ name: e2e-long
 defaults: {steps: 40000, eval_every: 2000, eval_episodes: 2, hidden: [32, 32], batch_size: 32}
 grid:
   task: [FetchReach-v1]
-  seed: [3]
+  seed: [3, 4]
 EOF
 
 # ---- a. the grid through Slurm and locally
@@ -190,18 +192,21 @@ say "a. OK: 8 cells, config.json and policy.bin byte-identical, metrics.csv iden
 ((SEEN_PENDING == 1)) || fail "sweep status never showed a cell PENDING in Slurm while the grid was queued"
 say "a. OK: sweep status showed Slurm's PENDING for queued cells"
 
-# ---- b. a cell cancelled mid-run, resubmitted
-say "b. long.yaml (1 cell, 20 evaluations) through Slurm, cancelled after its first evaluation"
-out=$("$GB" sweep run long.yaml --out "$TMP/long-slurm" --executor slurm 2>&1) || { echo "$out" >&2; fail "sweep run long.yaml failed"; }
+# ---- b. a cell cancelled mid-run while another waits in the queue; resubmitted
+say "b. long.yaml (2 cells of 20 evaluations, one at a time) through Slurm; the first cancelled after its first evaluation"
+out=$("$GB" sweep run long.yaml --out "$TMP/long-slurm" --executor slurm --throttle 1 2>&1) ||
+  { echo "$out" >&2; fail "sweep run long.yaml failed"; }
 echo "$out"
-[[ $out =~ submitted\ array\ job\ ([0-9]+)\ \(1\ cells\) ]] || fail "sweep run did not report an array job of 1 cell"
+[[ $out =~ submitted\ array\ job\ ([0-9]+)\ \(2\ cells\) ]] || fail "sweep run did not report an array job of 2 cells"
 job=${BASH_REMATCH[1]}
-cell=FetchReach-v1/default
+cell=FetchReach-v1/seed=3
+other=FetchReach-v1/seed=4
+[[ $(sed -n 1p "$TMP/long-slurm/.sweep/slurm/array-0.txt") == "$cell" ]] || fail "array-0.txt does not list $cell first"
 metrics=$TMP/long-slurm/$cell/metrics.csv
+SEEN_PENDING=0
 t=$SECONDS
 while :; do
   s=$(status "$TMP/long-slurm")
-  note_slurm_states "$s"
   rows=0
   [[ -f $metrics ]] && rows=$(($(wc -l <"$metrics") - 1))
   [[ $(cell_state "$s" "$cell") == "done" ]] && fail "$cell finished before it could be cancelled; make long.yaml longer"
@@ -209,11 +214,15 @@ while :; do
   ((SECONDS - t < 60)) || { echo "$s" >&2; fail "$cell not RUNNING with a metrics row after 60s"; }
   sleep 0.2
 done
-[[ $(cell_state "$s" "$cell") == running ]] || { echo "$s" >&2; fail "sweep status shows $cell $(cell_state "$s" "$cell") while it runs"; }
-say "b. $cell RUNNING (sweep status: running, slurm RUNNING) with $rows metrics rows; scancel ${job}_0"
+echo "$s"
+[[ $(cell_state "$s" "$cell") == running ]] || fail "sweep status shows $cell $(cell_state "$s" "$cell") while it runs"
+[[ $(cell_slurm "$s" "$other") == PENDING ]] ||
+  fail "sweep status shows Slurm's '$(cell_slurm "$s" "$other")' for the queued $other, not PENDING"
+say "b. OK: sweep status shows $cell running (Slurm RUNNING, $rows rows) and $other pending (Slurm PENDING)"
+say "b. scancel ${job}_0"
 scancel "${job}_0" || fail "scancel ${job}_0 failed"
 t=$SECONDS
-while [[ -n $(squeue -h -r -j "$job" -o %i 2>/dev/null) ]]; do
+while [[ -n $(squeue -h -r -j "${job}_0" -o %i 2>/dev/null) ]]; do
   ((SECONDS - t < 30)) || fail "${job}_0 still in squeue 30s after scancel: $(squeue -h -r -j "$job" -o '%i %T')"
   sleep 0.2
 done
@@ -221,27 +230,45 @@ state=$(scontrol -o show job "${job}_0" | grep -o 'JobState=[A-Z_]*' || true)
 [[ $state == JobState=CANCELLED ]] || fail "${job}_0 is '$state' after scancel, not CANCELLED"
 rows=$(($(wc -l <"$metrics") - 1))
 ((rows < 20)) || fail "$cell wrote all its 20 rows before the cancel took effect; make long.yaml longer"
+[[ -z $(our_processes | grep -F "sweep cell $TMP/long-slurm --cell $cell" || true) ]] ||
+  fail "the cancelled cell's process is still running: $(our_processes)"
 s=$(status "$TMP/long-slurm")
 echo "$s"
 st=$(cell_state "$s" "$cell")
 [[ $st == pending ]] || fail "sweep status shows the cancelled $cell '$st', not pending"
-[[ -z $(our_processes | grep 'sweep cell' || true) ]] || fail "the cancelled cell's process is still running: $(our_processes)"
-say "b. OK: cancelled at $rows of 20 rows; gone from squeue; sweep status: pending"
+[[ $(cell_slurm "$s" "$cell") == CANCELLED ]] ||
+  fail "sweep status shows Slurm's '$(cell_slurm "$s" "$cell")' for the cancelled $cell, not CANCELLED"
+say "b. OK: cancelled at $rows of 20 rows, gone from squeue, its process gone; sweep status: pending (Slurm CANCELLED)"
 
 "$GB" sweep run long.yaml --out "$TMP/long-local" >"$TMP/long-local.log" 2>&1 &
 local_pid=$!
-out=$("$GB" sweep run long.yaml --out "$TMP/long-slurm" --executor slurm 2>&1) || { echo "$out" >&2; fail "resubmitting long.yaml failed"; }
+s=$(status "$TMP/long-slurm")
+say "b. resubmitting while $other is $(cell_state "$s" "$other") (Slurm $(cell_slurm "$s" "$other"))"
+out=$("$GB" sweep run long.yaml --out "$TMP/long-slurm" --executor slurm --throttle 1 2>&1) ||
+  { echo "$out" >&2; fail "resubmitting long.yaml failed"; }
 echo "$out"
-[[ $out =~ submitted\ array\ job\ ([0-9]+)\ \(1\ cells\) ]] || fail "the resubmission did not report an array job of 1 cell"
+[[ $out =~ submitted\ array\ job\ ([0-9]+)\ \(1\ cells\) ]] || fail "the resubmission did not submit 1 cell (only the cancelled one)"
+[[ $(<"$TMP/long-slurm/.sweep/slurm/array-1.txt") == "$cell" ]] ||
+  fail "array-1.txt lists '$(<"$TMP/long-slurm/.sweep/slurm/array-1.txt")', not only $cell"
+out=$("$GB" sweep run long.yaml --out "$TMP/long-slurm" --executor slurm --throttle 1 2>&1) ||
+  { echo "$out" >&2; fail "a third sweep run of long.yaml failed"; }
+[[ $out == *"nothing to submit"* && ! -e $TMP/long-slurm/.sweep/slurm/array-2.txt ]] ||
+  fail "a third sweep run, every cell running or queued, did not submit nothing: $out"
+say "b. OK: the same command again, every cell running or queued in Slurm: nothing submitted"
 SEEN_RUNNING=0
-wait_done "$TMP/long-slurm" 120
-((SEEN_RUNNING == 1)) || fail "sweep status never showed the resubmitted $cell RUNNING in Slurm"
+wait_done "$TMP/long-slurm" 150
+((SEEN_RUNNING == 1)) || fail "sweep status never showed a cell of long.yaml RUNNING in Slurm"
+((SEEN_PENDING == 1)) || fail "sweep status never showed the resubmitted $cell PENDING in Slurm"
 wait "$local_pid" || { cat "$TMP/long-local.log" >&2; fail "sweep run (local) of long.yaml failed"; }
-grep -q "resuming $cell at [1-9][0-9]* of 40000" "$TMP/long-slurm/$cell/log.txt" || fail "$cell's log.txt has no 'resuming $cell at N of 40000'"
-rows=$(($(wc -l <"$metrics") - 1))
-((rows == 20)) || fail "$metrics has $rows rows, not 20"
-same_cell "$TMP/long-slurm/$cell" "$TMP/long-local/$cell"
-say "b. OK: resubmitted, resumed, done; metrics.csv (20 rows) equals the local run's bar columns $WALL, config.json and policy.bin identical"
+grep -q "resuming $cell at [1-9][0-9]* of 40000" "$TMP/long-slurm/$cell/log.txt" ||
+  fail "$cell's log.txt has no 'resuming $cell at N of 40000'"
+for c in "$cell" "$other"; do
+  rows=$(($(wc -l <"$TMP/long-slurm/$c/metrics.csv") - 1))
+  ((rows == 20)) || fail "$c's metrics.csv has $rows rows, not 20"
+done
+n=$(same_sweep "$TMP/long-slurm" "$TMP/long-local")
+((n == 2)) || fail "compared $n cells, not 2"
+say "b. OK: resubmitted alone, resumed, done; both cells' metrics.csv (20 rows) equal the local run's bar columns $WALL, config.json and policy.bin identical"
 
 # ---- c. stop
 say "c. stopping Slurm"
