@@ -6,8 +6,9 @@
 #      wall-clock columns; `sweep status` shows Slurm's PENDING/RUNNING while cells are queued;
 #   b. of two longer cells run one at a time, the first cancelled mid-run (scancel ARRAYID_TASK):
 #      `sweep status` shows it pending (Slurm CANCELLED); the same `sweep run`, while the other
-#      runs, resubmits it alone, and once more submits nothing; both cells' metrics.csv (no row
-#      lost, none twice), config.json and policy.bin equal those of the local executor;
+#      runs, resubmits it alone, and once more submits nothing; the other, requeued mid-run as a
+#      preemption would (scontrol requeue), runs again by itself; both resume, and both cells'
+#      metrics.csv (no row lost, none twice), config.json and policy.bin equal the local executor's;
 #   c. Slurm stopped: no slurmctld, slurmd, munged, slurmstepd or cell of this test left.
 # Usage: sweep_slurm.sh GOALBENCH_EXE SOURCE_DIR. Exits 0 on success, 77 (skipped) where it cannot
 # run (not root and no passwordless sudo), 1 on any failure; the trap prints the Slurm and cell logs
@@ -255,20 +256,40 @@ out=$("$GB" sweep run long.yaml --out "$TMP/long-slurm" --executor slurm --throt
 [[ $out == *"nothing to submit"* && ! -e $TMP/long-slurm/.sweep/slurm/array-2.txt ]] ||
   fail "a third sweep run, every cell running or queued, did not submit nothing: $out"
 say "b. OK: the same command again, every cell running or queued in Slurm: nothing submitted"
+# A preemption's requeue (scontrol requeue, what PreemptMode=REQUEUE does) of the other cell once
+# it has a checkpoint: the script's --requeue lets Slurm run it again, and it resumes.
+t=$SECONDS
+while :; do
+  s=$(status "$TMP/long-slurm")
+  rows=0
+  [[ -f $TMP/long-slurm/$other/metrics.csv ]] && rows=$(($(wc -l <"$TMP/long-slurm/$other/metrics.csv") - 1))
+  [[ $(cell_state "$s" "$other") == "done" ]] && fail "$other finished before it could be requeued; make long.yaml longer"
+  ((rows >= 1)) && [[ $(cell_slurm "$s" "$other") == RUNNING ]] && break
+  ((SECONDS - t < 60)) || { echo "$s" >&2; fail "$other not RUNNING with a metrics row after 60s"; }
+  sleep 0.2
+done
+raw=$(squeue -h -j "${job}_1" -o %A)
+[[ $raw =~ ^[0-9]+$ ]] || fail "no raw job id for ${job}_1: '$raw'"
+scontrol requeue "$raw" || fail "scontrol requeue $raw (${job}_1) failed"
+say "b. requeued ${job}_1 (raw id $raw) at $rows rows"
 SEEN_RUNNING=0
 wait_done "$TMP/long-slurm" 150
 ((SEEN_RUNNING == 1)) || fail "sweep status never showed a cell of long.yaml RUNNING in Slurm"
 ((SEEN_PENDING == 1)) || fail "sweep status never showed the resubmitted $cell PENDING in Slurm"
 wait "$local_pid" || { cat "$TMP/long-local.log" >&2; fail "sweep run (local) of long.yaml failed"; }
-grep -q "resuming $cell at [1-9][0-9]* of 40000" "$TMP/long-slurm/$cell/log.txt" ||
-  fail "$cell's log.txt has no 'resuming $cell at N of 40000'"
+for c in "$cell" "$other"; do
+  grep -q "resuming $c at [1-9][0-9]* of 40000" "$TMP/long-slurm/$c/log.txt" ||
+    fail "$c's log.txt has no 'resuming $c at N of 40000'"
+done
+restarts=$(scontrol -o show job "${job}_1" | grep -o 'Restarts=[0-9]*' || true)
+[[ $restarts == Restarts=1 ]] || fail "${job}_1 shows '$restarts', not Restarts=1"
 for c in "$cell" "$other"; do
   rows=$(($(wc -l <"$TMP/long-slurm/$c/metrics.csv") - 1))
   ((rows == 20)) || fail "$c's metrics.csv has $rows rows, not 20"
 done
 n=$(same_sweep "$TMP/long-slurm" "$TMP/long-local")
 ((n == 2)) || fail "compared $n cells, not 2"
-say "b. OK: resubmitted alone, resumed, done; both cells' metrics.csv (20 rows) equal the local run's bar columns $WALL, config.json and policy.bin identical"
+say "b. OK: resubmitted alone, the other requeued, both resumed and done; both cells' metrics.csv (20 rows) equal the local run's bar columns $WALL, config.json and policy.bin identical"
 
 # ---- c. stop
 say "c. stopping Slurm"
