@@ -59,6 +59,17 @@ cleanup() {
   trap - EXIT
   set +e
   ((rc == 0)) || show_logs
+  # A local sweep this script started in the background and its cells (on failure) would write
+  # into $TMP after it is removed: stop them first, by their pids.
+  local pids
+  pids=$(our_processes | awk '$2 ~ /goalbench$/ { print $1 }')
+  if [[ -n $pids ]]; then
+    # shellcheck disable=SC2086 # a list of pids
+    kill -TERM $pids 2>/dev/null
+    sleep 0.5
+    # shellcheck disable=SC2086
+    kill -KILL $pids 2>/dev/null
+  fi
   if ((STOPPED == 0)); then
     "$SL" stop >/dev/null || { echo "sweep_slurm: FAIL: slurm-local.sh stop failed" >&2; rc=1; }
   fi
