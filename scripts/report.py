@@ -173,8 +173,11 @@ def main():
                 row["at"][step] = mean_half(vals) if len(vals) == len(runs) else None
             rows.append(row)
 
-    def pm(mh):
-        return "n/a" if mh is None else f"{mh[0]:.2f} ± {mh[1]:.2f}"
+    def pm(mh, seeds=2):
+        if mh is None:
+            return "n/a"
+        # One seed has no interval: its value alone.
+        return f"{mh[0]:.2f}" if seeds < 2 else f"{mh[0]:.2f} ± {mh[1]:.2f}"
 
     os.makedirs(args.out, exist_ok=True)
     header = (["task", "configuration", "seeds", "budget", "success at budget"] + [f"success at {s:,}" for s in at]
@@ -183,9 +186,9 @@ def main():
     for r in rows:
         first = ", ".join(f"{f:,}" if f is not None else "—" for f in r["first"])
         md_rows.append([r["task"], r["configuration"], str(r["seeds"]),
-                        f"{r['budget']:,}" + ("" if r["complete"] else " (partial)"), pm(r["final"])]
-                       + [pm(r["at"][s]) for s in at]
-                       + [", ".join(f"{v:.2f}" for v in r["final_values"]), first, pm(r["auc"])])
+                        f"{r['budget']:,}" + ("" if r["complete"] else " (partial)"), pm(r["final"], r["seeds"])]
+                       + [pm(r["at"][s], r["seeds"]) for s in at]
+                       + [", ".join(f"{v:.2f}" for v in r["final_values"]), first, pm(r["auc"], r["seeds"])])
     with open(os.path.join(args.out, "summary.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["task", "configuration", "seeds", "budget", "complete", "success_mean", "success_ci95",
