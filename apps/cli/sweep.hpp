@@ -13,6 +13,7 @@
 #include "goalbench/learner/trainer.hpp"
 
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include <cstdint>
 #include <filesystem>
@@ -41,6 +42,9 @@ struct Sweep {
 // must suit it, and every cell must be a valid run; otherwise std::runtime_error "FILE:LINE: ...".
 // `scale` multiplies every step budget (steps and eval_every; at least 1 each).
 Sweep read_sweep(const std::string& path, double scale = 1.0);
+
+// A YAML file; throws std::runtime_error "cannot read WHAT 'PATH'" or "PATH:LINE: not valid YAML".
+YAML::Node load_yaml(const std::string& path, const std::string& what);
 
 // The full options of a cell: the defaults of `goalbench train`, then the cell's params (the
 // discount from the episode length unless the cell sets it). Throws naming what is wrong.

@@ -188,6 +188,16 @@ std::string short_key(const std::string& name) {
 
 }  // namespace
 
+YAML::Node load_yaml(const std::string& path, const std::string& what) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw std::runtime_error("cannot read " + what + " '" + path + "'");
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML (" + e.msg + ")");
+  }
+}
+
 learner::TrainOptions cell_options(const nlohmann::json& given) {
   nlohmann::json params = given;
   for (auto& [name, value] : params.items())
@@ -211,14 +221,7 @@ learner::TrainOptions cell_options(const nlohmann::json& given) {
 
 Sweep read_sweep(const std::string& path, double scale) {
   if (!(scale > 0) || !std::isfinite(scale)) throw std::runtime_error("--scale must be a positive number");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw std::runtime_error("cannot read sweep file '" + path + "'");
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML (" + e.msg + ")");
-  }
+  const YAML::Node root = load_yaml(path, "sweep file");
   if (!root.IsMap()) throw std::runtime_error(path + ": a sweep file is a map (name, defaults, families, grid, cells)");
   Sweep sweep;
   sweep.file = path;

@@ -22,14 +22,7 @@ struct Costs {
 };
 
 Costs read_costs(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw std::runtime_error("cannot read the cost table '" + path + "'");
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML (" + e.msg + ")");
-  }
+  const YAML::Node root = load_yaml(path, "the cost table");
   Costs c;
   try {
     c.machine = root["machine"].as<std::string>("");
