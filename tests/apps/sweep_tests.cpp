@@ -450,6 +450,49 @@ TEST_F(Sweeps, TheBackendSweepIsTheSuitesRecipeOnEachBackend) {
   EXPECT_EQ(per_backend, (std::map<std::string, int>{{"bullet", 12}, {"mujoco", 12}, {"reference", 12}}));
 }
 
+// The recipe ablation takes the suite's FetchPush seed-1 cell and puts one fixed recipe option at a
+// time back at the learner's default (what the option is when no one sets it): the action penalty,
+// the random actions and energy replay (configs/suite.yaml's comment names these three), and
+// nothing else differs, so each cell measures one option.
+TEST_F(Sweeps, TheAblationPutsEachRecipeOptionBackAtItsDefaultAlone) {
+  const fs::path configs = fs::path(GOALBENCH_TEST_SOURCE_DIR) / "configs";
+  const Sweep suite = read_sweep((configs / "suite.yaml").string());
+  const Sweep ablation = read_sweep((configs / "suite-ablation.yaml").string());
+  const auto full = std::find_if(suite.cells.begin(), suite.cells.end(), [](const SweepCell& s) {
+    return s.params["task"] == "FetchPush-v1" && s.params["seed"] == 1;
+  });
+  ASSERT_NE(full, suite.cells.end());
+  const nlohmann::json full_options = learner::to_json(cell_options(full->params));
+  const learner::TrainOptions defaults;
+  std::set<std::string> ablated;
+  for (const SweepCell& c : ablation.cells) {
+    const nlohmann::json options = learner::to_json(cell_options(c.params));
+    std::vector<std::string> changed;
+    for (const auto& [key, value] : full_options.items())
+      if (options[key] != value) changed.push_back(key);
+    // A nested option (sac.action_l2) differs inside its group: compare the groups' members.
+    std::vector<std::string> leaves;
+    for (const std::string& key : changed) {
+      if (!full_options[key].is_object()) {
+        leaves.push_back(key);
+        continue;
+      }
+      for (const auto& [member, value] : full_options[key].items())
+        if (options[key][member] != value) leaves.push_back(key + "." + member);
+    }
+    ASSERT_EQ(leaves.size(), 1u) << c.name << " changes " << nlohmann::json(leaves).dump();
+    ablated.insert(leaves[0]);
+    // ... and puts it at the value a run gets when the option is not given.
+    std::string path = "/" + leaves[0];
+    std::replace(path.begin(), path.end(), '.', '/');
+    const nlohmann::json::json_pointer at(path);
+    const nlohmann::json nothing_set = learner::to_json(defaults);
+    EXPECT_EQ(options[at], nothing_set[at]) << c.name;
+    EXPECT_NE(full_options[at], nothing_set[at]) << c.name << ": the suite's recipe sets it away from the default";
+  }
+  EXPECT_EQ(ablated, (std::set<std::string>{"random_action_prob", "replay_priority", "sac.action_l2"}));
+}
+
 // Every paper sweep runs end to end at --scale 0.002 and its report renders, on a slice of each
 // grid (the whole grids at this scale take hours here: each of their cells still evaluates 50
 // times, 50 episodes each): a task of each family with VDIFF-R (Figure 4), every method without
