@@ -463,7 +463,7 @@ TEST_F(Sweeps, TheAblationPutsEachRecipeOptionBackAtItsDefaultAlone) {
   });
   ASSERT_NE(full, suite.cells.end());
   const nlohmann::json full_options = learner::to_json(cell_options(full->params));
-  const learner::TrainOptions defaults;
+  const nlohmann::json nothing_set = learner::to_json(learner::TrainOptions{});  // no option given
   std::set<std::string> ablated;
   for (const SweepCell& c : ablation.cells) {
     const nlohmann::json options = learner::to_json(cell_options(c.params));
@@ -486,7 +486,6 @@ TEST_F(Sweeps, TheAblationPutsEachRecipeOptionBackAtItsDefaultAlone) {
     std::string path = "/" + leaves[0];
     std::replace(path.begin(), path.end(), '.', '/');
     const nlohmann::json::json_pointer at(path);
-    const nlohmann::json nothing_set = learner::to_json(defaults);
     EXPECT_EQ(options[at], nothing_set[at]) << c.name;
     EXPECT_NE(full_options[at], nothing_set[at]) << c.name << ": the suite's recipe sets it away from the default";
   }
