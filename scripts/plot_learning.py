@@ -3,7 +3,8 @@
 
 Runs whose config.json agree in everything but the seed (and the step budget) are one
 configuration: drawn as the mean over seeds with a 95% confidence band (Student t on the
-seeds, at each evaluation step all the runs reached). A configuration of one run is its curve.
+seeds, at each scheduled evaluation all the runs reached: read_run). A configuration of one run
+is its curve.
 Configurations are labelled by task, algorithm and method, and by every option in which they
 differ from one another. A Markdown table of the same numbers goes to standard output.
 """
@@ -32,19 +33,32 @@ LATER_OPTIONS = {"target_update_every": 0, "replay_priority": "uniform", "energy
 LATER_SAC_OPTIONS = {"action_l2": 0.0}
 
 
+def scheduled_step(env_steps, eval_every, budget):
+    """The evaluation point a metrics row belongs to: the trainer evaluates at the end of the
+    collection cycle that crosses the next multiple of eval_every, and at the budget
+    (learner/src/trainer.cpp), so a row at 310,089 env steps is the evaluation due at 310,000.
+    With episodes ending on success the rows of different seeds fall at different env steps; on
+    this schedule they line up, and a mean over seeds is taken at every evaluation."""
+    if env_steps >= budget:
+        return budget
+    return env_steps // eval_every * eval_every if eval_every > 0 else env_steps
+
+
 def read_run(path):
+    """config.json, and metrics.csv's evaluations: their scheduled steps and success rates."""
     with open(os.path.join(path, "config.json")) as f:
         config = json.load(f)
     config = {**LATER_OPTIONS, **config}
     config["sac"] = {**LATER_SAC_OPTIONS, **config.get("sac", {})}
     if "parallel_critics" in config["sac"]:  # the option's earlier name
         config["sac"]["parallel_update"] = config["sac"].pop("parallel_critics")
-    steps, success = [], []
+    by_step = {}  # a later row due at the same point (a budget not a multiple of eval_every) wins
     with open(os.path.join(path, "metrics.csv")) as f:
         for row in csv.DictReader(f):
-            steps.append(int(row["env_steps"]))
-            success.append(float(row["success_rate"]))
-    return config, steps, success
+            step = scheduled_step(int(row["env_steps"]), int(config.get("eval_every", 0)), int(config["steps"]))
+            by_step[step] = float(row["success_rate"])
+    steps = sorted(by_step)
+    return config, steps, [by_step[s] for s in steps]
 
 
 def flatten(config, prefix=""):

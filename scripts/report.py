@@ -8,7 +8,8 @@ budget are one configuration; configurations are grouped by task, and within a t
 the options in which the configurations differ (method, her, backend ...).
 
 Writes to --out: grid.png and grid.svg (one panel per task, one line per configuration: the mean
-evaluation success over seeds with a 95% Student-t band, x in environment steps), summary.md and
+evaluation success over seeds with a 95% Student-t band, x in environment steps, each evaluation at
+its scheduled step: plot_learning.read_run), curves.csv (the grid's numbers), summary.md and
 summary.csv (per task and configuration: seeds, success at the budget and at --at steps, the first
 step reaching --reach, the area under the curve, each as mean ± 95% half-width), comparisons.md
 and comparisons.csv (the paper's pairs, where both exist for a task: VDIFF-R against HER (random),
@@ -212,7 +213,7 @@ def main():
                        + [pm(r["at"][s], r["seeds"]) for s in at]
                        + [", ".join(f"{v:.2f}" for v in r["final_values"]), first, pm(r["auc"], r["seeds"])])
     with open(os.path.join(args.out, "summary.csv"), "w", newline="") as f:
-        w = csv.writer(f)
+        w = csv.writer(f, lineterminator="\n")  # as metrics.csv
         w.writerow(["task", "configuration", "seeds", "budget", "complete", "success_mean", "success_ci95",
                     *(["zero_action_success", "anchors"] if show_anchors else []),
                     *[f"success_at_{s}_mean" for s in at], "auc_mean", "auc_ci95", "first_step_reach"])
@@ -224,6 +225,16 @@ def main():
                         *[("" if r["at"][s] is None else f"{r['at'][s][0]:.4f}") for s in at],
                         f"{r['auc'][0]:.4f}", f"{r['auc'][1]:.4f}",
                         ";".join("" if x is None else str(x) for x in r["first"])])
+
+    # The numbers behind the figure grid, a row per configuration and scheduled evaluation.
+    with open(os.path.join(args.out, "curves.csv"), "w", newline="") as f:
+        w = csv.writer(f, lineterminator="\n")  # as metrics.csv
+        w.writerow(["task", "configuration", "seeds", "env_steps", "success_mean", "ci95_low", "ci95_high"])
+        for task in tasks:
+            for key in by_task[task]:
+                steps, means, lows, highs = curves[key]
+                for step, m, lo, hi in zip(steps, means, lows, highs):
+                    w.writerow([task, label(key), len(groups[key]), step, f"{m:.4f}", f"{lo:.4f}", f"{hi:.4f}"])
 
     # The paper's comparisons, within a task, between configurations that differ only in the method.
     comparisons = []
@@ -244,7 +255,7 @@ def main():
                 comparisons.append({"task": task, "treatment": label(key), "baseline": label(twin_key),
                                     "difference": d, "n": (len(a), len(b))})
     with open(os.path.join(args.out, "comparisons.csv"), "w", newline="") as f:
-        w = csv.writer(f)
+        w = csv.writer(f, lineterminator="\n")  # as metrics.csv
         w.writerow(["task", "treatment", "baseline", "difference", "ci95", "seeds_treatment", "seeds_baseline"])
         for c in comparisons:
             d = c["difference"]

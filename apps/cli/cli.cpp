@@ -422,7 +422,7 @@ Command register_report(CLI::App& app, std::ostream& out, std::ostream& err) {
   c->add_option("dirs", o->dirs, "Sweep directories, or folders holding run directories (e.g. results/suite)")
       ->required()
       ->check(CLI::ExistingDirectory);
-  c->add_option("--out", o->out_dir, "Folder to write: grid.png, grid.svg, summary.md/.csv, comparisons.md/.csv, index.html")
+  c->add_option("--out", o->out_dir, "Folder to write: grid.png, grid.svg, curves.csv, summary.md/.csv, comparisons.md/.csv, index.html")
       ->required();
   c->add_option("--at", o->table_steps, "Also tabulate success at these environment steps")
       ->delimiter(',')

@@ -140,7 +140,7 @@ int run_report(const ReportOptions& o, std::ostream& out, std::ostream& err) {
   options.insert(options.end(), {"--anchors", inputs_file.string()});
 
   out << run_report_script(o.out_dir, o.dirs, options);
-  out << "wrote " << o.out_dir << "/index.html, grid.png, grid.svg, summary.md, summary.csv, comparisons.md, "
+  out << "wrote " << o.out_dir << "/index.html, grid.png, grid.svg, curves.csv, summary.md, summary.csv, comparisons.md, "
       << "comparisons.csv\n";
   return 0;
 }

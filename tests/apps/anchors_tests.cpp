@@ -189,6 +189,42 @@ TEST(ReportColumns, SuccessIsTheMeanOverSeedsWithItsTIntervalBesideTheZeroAction
   EXPECT_NE(csv.find(std::string("FetchPush-v1,random,3,20000,1") + csv_fields), std::string::npos) << csv;
 }
 
+// With episodes ending on success the trainer evaluates at the end of the cycle that crosses each
+// multiple of eval_every (learner/src/trainer.cpp), so seeds' rows fall at different env steps.
+// Three synthetic seeds with such rows: the curve (curves.csv) and --at still average all three at
+// every evaluation, as by hand: at 10,000 the values 0.1, 0.2, 0.3 (mean 0.2, s = 0.1, half-width
+// 4.303 x 0.1 / sqrt(3) = 0.2484, the band clipped at 0), at 20,000 0.3, 0.5, 0.4 (0.4 ± 0.2484),
+// at the budget 0.2, 0.4, 0.9 (0.5 ± 0.8957, clipped at 1).
+TEST(ReportColumns, SeedsWhoseEvaluationsFallAtDifferentStepsAreAveragedAtEveryScheduledEvaluation) {
+  TempDir dir("report_schedule");
+  nlohmann::json config =
+      read_json_file(kSource / "results" / "suite" / "FetchPickAndPlace-v1" / "seed=1" / "config.json");
+  config["task"] = "FetchPush-v1";
+  config["steps"] = 30000;
+  config["eval_every"] = 10000;
+  const std::vector<std::pair<int, std::string>> rows = {
+      {1, "10008,0.1\n20022,0.3\n30091,0.2\n"},
+      {2, "10049,0.2\n20003,0.5\n30017,0.4\n"},
+      {3, "10090,0.3\n20061,0.4\n30040,0.9\n"}};
+  for (const auto& [seed, metrics] : rows) {
+    const fs::path run_dir = dir / "runs" / ("seed=" + std::to_string(seed));
+    fs::create_directories(run_dir);
+    config["seed"] = seed;
+    write(run_dir / "config.json", config.dump(2));
+    write(run_dir / "metrics.csv", "env_steps,success_rate\n" + metrics);
+  }
+  const auto r = run({"report", (dir / "runs").string(), "--out", (dir / "report").string(), "--at", "20000"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(read(dir / "report" / "curves.csv"),
+            "task,configuration,seeds,env_steps,success_mean,ci95_low,ci95_high\n"
+            "FetchPush-v1,random,3,10000,0.2000,0.0000,0.4484\n"
+            "FetchPush-v1,random,3,20000,0.4000,0.1516,0.6484\n"
+            "FetchPush-v1,random,3,30000,0.5000,0.0000,1.0000\n");
+  const std::string summary = read(dir / "report" / "summary.md");
+  EXPECT_NE(line_of(summary, "| FetchPush-v1 |").find("| random | 3 | 30,000 | 0.50 ± 0.90 |"), std::string::npos) << summary;
+  EXPECT_NE(line_of(summary, "| FetchPush-v1 |").find("| 0.40 ± 0.25 | 0.20, 0.40, 0.90 |"), std::string::npos) << summary;
+}
+
 // A run this build cannot replay (here a backend it does not have) keeps its row and its anchors;
 // only its zero-action success is missing, and the report says why.
 TEST_F(ReportAnchors, ARunThatCannotBeReplayedKeepsItsRowWithoutTheZeroActionSuccess) {
