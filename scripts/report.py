@@ -13,8 +13,9 @@ its scheduled step: plot_learning.read_run), curves.csv (the grid's numbers), su
 summary.csv (per task and configuration: seeds, success at the budget and at --at steps, the first
 step reaching --reach, the area under the curve, each as mean ± 95% half-width), comparisons.md
 and comparisons.csv (the paper's pairs, where both exist for a task: VDIFF-R against HER (random),
-each -R method against the same method without resampling: the difference of success at the budget
-with a 95% Welch interval), and index.html (the figures and tables in one self-contained page).
+each -R method against the same method without resampling; and each backend against bullet where
+the configurations differ in the backend alone: the difference of success at the budget with a 95%
+Welch interval), and index.html (the figures and tables in one self-contained page).
 The same numbers go to every format. With --anchors (a JSON file goalbench report writes from
 configs/anchors.yaml), the summary of a report with anchored tasks also gives the zero-action
 policy's success under the runs' evaluation and the published anchors at the budget, with their
@@ -41,6 +42,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 # The pairs the paper compares (with HER): (treatment, baseline).
 PAIRS = [("vdiff-r", "random"), ("random-r", "random"), ("vdiff-r", "vdiff"), ("vds-r", "vds")]
+# The backend every other is compared with, where configurations differ only in the backend.
+BASELINE_BACKEND = "bullet"
 
 
 def t95(df):
@@ -236,8 +239,16 @@ def main():
                 for step, m, lo, hi in zip(steps, means, lows, highs):
                     w.writerow([task, label(key), len(groups[key]), step, f"{m:.4f}", f"{lo:.4f}", f"{hi:.4f}"])
 
-    # The paper's comparisons, within a task, between configurations that differ only in the method.
+    # The paper's comparisons, within a task, between configurations that differ only in the method,
+    # and the backends' (BASELINE_BACKEND).
     comparisons = []
+
+    def compare(task, key, twin_key):
+        a = [succ[-1] for _, _, succ, _ in groups[key]]
+        b = [succ[-1] for _, _, succ, _ in groups[twin_key]]
+        comparisons.append({"task": task, "treatment": label(key), "baseline": label(twin_key),
+                            "difference": welch(a, b), "n": (len(a), len(b))})
+
     for task in tasks:
         for key in by_task[task]:
             config = groups[key][0][0]
@@ -249,11 +260,12 @@ def main():
                 twin_key = json.dumps(twin, sort_keys=True)
                 if twin_key not in groups:
                     continue
-                a = [succ[-1] for _, _, succ, _ in groups[key]]
-                b = [succ[-1] for _, _, succ, _ in groups[twin_key]]
-                d = welch(a, b)
-                comparisons.append({"task": task, "treatment": label(key), "baseline": label(twin_key),
-                                    "difference": d, "n": (len(a), len(b))})
+                compare(task, key, twin_key)
+            # Backend parity (issue 22, item 3): each other backend against goalbench's Bullet.
+            if config.get("backend", BASELINE_BACKEND) != BASELINE_BACKEND:
+                twin_key = json.dumps({**json.loads(key), "backend": BASELINE_BACKEND}, sort_keys=True)
+                if twin_key in groups:
+                    compare(task, key, twin_key)
     with open(os.path.join(args.out, "comparisons.csv"), "w", newline="") as f:
         w = csv.writer(f, lineterminator="\n")  # as metrics.csv
         w.writerow(["task", "treatment", "baseline", "difference", "ci95", "seeds_treatment", "seeds_baseline"])

@@ -435,7 +435,8 @@ Command register_report(CLI::App& app, std::ostream& out, std::ostream& err) {
   c->footer(
       "Runs agreeing in everything but the seed and the step budget are one configuration: mean success over seeds "
       "with a 95% Student-t interval. Comparisons: VDIFF-R against HER (random) and each -R method against the same "
-      "method without resampling, the difference of success at the budget with a 95% Welch interval. Tasks with "
+      "method without resampling, and each backend against bullet where configurations differ in the backend alone: "
+      "the difference of success at the budget with a 95% Welch interval. Tasks with "
       "anchors also get the zero-action policy's success (under each run's evaluation) and the anchors at the "
       "budget, with their sources. Cells a sweep.json lists without metrics are reported missing. Drawn by scripts/report.py (python3 with matplotlib).");
   return {c, [o, &out, &err] { return run_report(*o, out, err); }};

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 namespace goalbench::cli {
 namespace {
@@ -223,6 +224,38 @@ TEST(ReportColumns, SeedsWhoseEvaluationsFallAtDifferentStepsAreAveragedAtEveryS
   const std::string summary = read(dir / "report" / "summary.md");
   EXPECT_NE(line_of(summary, "| FetchPush-v1 |").find("| random | 3 | 30,000 | 0.50 ± 0.90 |"), std::string::npos) << summary;
   EXPECT_NE(line_of(summary, "| FetchPush-v1 |").find("| 0.40 ± 0.25 | 0.20, 0.40, 0.90 |"), std::string::npos) << summary;
+}
+
+// Backend parity (issue 22, item 3): configurations that differ in the backend alone are compared
+// with bullet's. Bullet's seeds end at 0.2, 0.4, 0.9 (mean 0.5, variance 0.13), our MuJoCo compile's
+// at 0.6, 0.7, 0.8 (0.7, 0.01): the difference +0.2, its standard error sqrt(0.13/3 + 0.01/3) =
+// 0.21602, Welch's df (0.046667^2 / (0.043333^2/2 + 0.003333^2/2)) = 2.31, so t(0.975, 2) = 4.303
+// and the half-width 0.9296 (by hand).
+TEST(ReportColumns, EachBackendIsComparedWithBulletWhereTheConfigurationsDifferInTheBackendAlone) {
+  TempDir dir("report_backends");
+  nlohmann::json config =
+      read_json_file(kSource / "results" / "suite" / "FetchPickAndPlace-v1" / "seed=1" / "config.json");
+  config["task"] = "FetchPush-v1";
+  config["steps"] = 20000;
+  const std::vector<std::tuple<std::string, int, std::string>> last = {
+      {"bullet", 1, "0.2"}, {"bullet", 2, "0.4"}, {"bullet", 3, "0.9"},
+      {"mujoco", 1, "0.6"}, {"mujoco", 2, "0.7"}, {"mujoco", 3, "0.8"}};
+  for (const auto& [backend, seed, success] : last) {
+    const fs::path run_dir = dir / "runs" / ("backend=" + backend + ",seed=" + std::to_string(seed));
+    fs::create_directories(run_dir);
+    config["seed"] = seed;
+    config["backend"] = backend;
+    write(run_dir / "config.json", config.dump(2));
+    write(run_dir / "metrics.csv", "env_steps,success_rate\n10000,0.1\n20000," + success + "\n");
+  }
+  const auto r = run({"report", (dir / "runs").string(), "--out", (dir / "report").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string comparisons = read(dir / "report" / "comparisons.md");
+  EXPECT_NE(comparisons.find("| FetchPush-v1 | backend=mujoco | backend=bullet | +0.20 ± 0.93 | 3 vs 3 |"),
+            std::string::npos)
+      << comparisons;
+  EXPECT_NE(read(dir / "report" / "comparisons.csv").find("FetchPush-v1,backend=mujoco,backend=bullet,0.2000,0.9296,3,3\n"),
+            std::string::npos);
 }
 
 // A run this build cannot replay (here a backend it does not have) keeps its row and its anchors;
