@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <set>
@@ -147,6 +148,19 @@ TEST_F(ReportAnchors, ABadAnchorsFileFailsTheReportNamingItsLineAndLeavesThePrev
   EXPECT_EQ(read(dir_ / "report" / "summary.md"), before);
 }
 
+// A synthetic run of FetchPush-v1 for the report: the suite's committed FetchPickAndPlace-v1
+// config.json (a complete one) with the task, the budget and `changes` set, and the metrics given.
+void write_run(const fs::path& run_dir, std::int64_t steps, const nlohmann::json& changes, const std::string& metrics) {
+  nlohmann::json config =
+      read_json_file(kSource / "results" / "suite" / "FetchPickAndPlace-v1" / "seed=1" / "config.json");
+  config["task"] = "FetchPush-v1";
+  config["steps"] = steps;
+  config.update(changes);
+  fs::create_directories(run_dir);
+  write(run_dir / "config.json", config.dump(2));
+  write(run_dir / "metrics.csv", "env_steps,success_rate\n" + metrics);
+}
+
 // Three synthetic seeds of one configuration whose last evaluations are 0.2, 0.4 and 0.9: the
 // table's success at the budget is their mean with the 95% Student-t half-width computed by hand,
 // mean 0.5, s = sqrt(((-0.3)^2 + (-0.1)^2 + 0.4^2) / 2) = sqrt(0.13), half-width
@@ -154,18 +168,9 @@ TEST_F(ReportAnchors, ABadAnchorsFileFailsTheReportNamingItsLineAndLeavesThePrev
 // `goalbench rollout --policy zero` gives on the runs' own 50 evaluation episodes.
 TEST(ReportColumns, SuccessIsTheMeanOverSeedsWithItsTIntervalBesideTheZeroActionRateAndTheAnchor) {
   TempDir dir("report_columns");
-  nlohmann::json config =
-      read_json_file(kSource / "results" / "suite" / "FetchPickAndPlace-v1" / "seed=1" / "config.json");
-  config["task"] = "FetchPush-v1";
-  config["steps"] = 20000;
   const std::vector<std::pair<int, std::string>> last = {{1, "0.2"}, {2, "0.4"}, {3, "0.9"}};
-  for (const auto& [seed, success] : last) {
-    const fs::path run_dir = dir / "runs" / ("seed=" + std::to_string(seed));
-    fs::create_directories(run_dir);
-    config["seed"] = seed;
-    write(run_dir / "config.json", config.dump(2));
-    write(run_dir / "metrics.csv", "env_steps,success_rate\n10000,0.1\n20000," + success + "\n");
-  }
+  for (const auto& [seed, success] : last)
+    write_run(dir / "runs" / ("seed=" + std::to_string(seed)), 20000, {{"seed", seed}}, "10000,0.1\n20000," + success + "\n");
   write(dir / "anchors.yaml", "sources:\n  A: {cite: Someone 2020}\nanchors:\n"
                               "  - {task: FetchPush-v1, steps: 20000, success: 0.6, source: A}\n");
   const auto zero = run({"rollout", "--task", "FetchPush-v1", "--policy", "zero", "--episodes", "50", "--seed",
@@ -198,22 +203,12 @@ TEST(ReportColumns, SuccessIsTheMeanOverSeedsWithItsTIntervalBesideTheZeroAction
 // at the budget 0.2, 0.4, 0.9 (0.5 ± 0.8957, clipped at 1).
 TEST(ReportColumns, SeedsWhoseEvaluationsFallAtDifferentStepsAreAveragedAtEveryScheduledEvaluation) {
   TempDir dir("report_schedule");
-  nlohmann::json config =
-      read_json_file(kSource / "results" / "suite" / "FetchPickAndPlace-v1" / "seed=1" / "config.json");
-  config["task"] = "FetchPush-v1";
-  config["steps"] = 30000;
-  config["eval_every"] = 10000;
   const std::vector<std::pair<int, std::string>> rows = {
       {1, "10008,0.1\n20022,0.3\n30091,0.2\n"},
       {2, "10049,0.2\n20003,0.5\n30017,0.4\n"},
       {3, "10090,0.3\n20061,0.4\n30040,0.9\n"}};
-  for (const auto& [seed, metrics] : rows) {
-    const fs::path run_dir = dir / "runs" / ("seed=" + std::to_string(seed));
-    fs::create_directories(run_dir);
-    config["seed"] = seed;
-    write(run_dir / "config.json", config.dump(2));
-    write(run_dir / "metrics.csv", "env_steps,success_rate\n" + metrics);
-  }
+  for (const auto& [seed, metrics] : rows)
+    write_run(dir / "runs" / ("seed=" + std::to_string(seed)), 30000, {{"seed", seed}, {"eval_every", 10000}}, metrics);
   const auto r = run({"report", (dir / "runs").string(), "--out", (dir / "report").string(), "--at", "20000"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(read(dir / "report" / "curves.csv"),
@@ -233,21 +228,12 @@ TEST(ReportColumns, SeedsWhoseEvaluationsFallAtDifferentStepsAreAveragedAtEveryS
 // and the half-width 0.9296 (by hand).
 TEST(ReportColumns, EachBackendIsComparedWithBulletWhereTheConfigurationsDifferInTheBackendAlone) {
   TempDir dir("report_backends");
-  nlohmann::json config =
-      read_json_file(kSource / "results" / "suite" / "FetchPickAndPlace-v1" / "seed=1" / "config.json");
-  config["task"] = "FetchPush-v1";
-  config["steps"] = 20000;
   const std::vector<std::tuple<std::string, int, std::string>> last = {
       {"bullet", 1, "0.2"}, {"bullet", 2, "0.4"}, {"bullet", 3, "0.9"},
       {"mujoco", 1, "0.6"}, {"mujoco", 2, "0.7"}, {"mujoco", 3, "0.8"}};
-  for (const auto& [backend, seed, success] : last) {
-    const fs::path run_dir = dir / "runs" / ("backend=" + backend + ",seed=" + std::to_string(seed));
-    fs::create_directories(run_dir);
-    config["seed"] = seed;
-    config["backend"] = backend;
-    write(run_dir / "config.json", config.dump(2));
-    write(run_dir / "metrics.csv", "env_steps,success_rate\n10000,0.1\n20000," + success + "\n");
-  }
+  for (const auto& [backend, seed, success] : last)
+    write_run(dir / "runs" / ("backend=" + backend + ",seed=" + std::to_string(seed)), 20000,
+              {{"seed", seed}, {"backend", backend}}, "10000,0.1\n20000," + success + "\n");
   const auto r = run({"report", (dir / "runs").string(), "--out", (dir / "report").string()});
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string comparisons = read(dir / "report" / "comparisons.md");
