@@ -450,6 +450,34 @@ TEST_F(Sweeps, TheBackendSweepIsTheSuitesRecipeOnEachBackend) {
   EXPECT_EQ(per_backend, (std::map<std::string, int>{{"bullet", 12}, {"mujoco", 12}, {"reference", 12}}));
 }
 
+// The headline comparison (issue 22, item 5): HER against VDIFF-R on three hand Block variants, 3
+// seeds, 1M steps, in the suite's recipe. A cell is the suite's cell of its task and seed with the
+// budget at 1M and the method set, and nothing else changed, so the random cells continue the
+// suite's runs and the comparison is the method's alone.
+TEST_F(Sweeps, TheHeadlineIsTheSuitesRecipeWithHerAgainstVdiffRAtOneMillionSteps) {
+  const fs::path configs = fs::path(GOALBENCH_TEST_SOURCE_DIR) / "configs";
+  const Sweep suite = read_sweep((configs / "suite.yaml").string());
+  const Sweep headline = read_sweep((configs / "suite-headline.yaml").string());
+  ASSERT_EQ(headline.cells.size(), 3u * 2u * 3u);
+  std::map<std::string, int> per_method;
+  for (const SweepCell& c : headline.cells) {
+    const learner::TrainOptions o = cell_options(c.params);
+    EXPECT_EQ(o.task.rfind("HandManipulateBlock", 0), 0u) << c.name;
+    EXPECT_EQ(o.steps, 1000000) << c.name;
+    const std::string method = o.curriculum.value("method", "random");
+    per_method[method] += 1;
+    const auto same = std::find_if(suite.cells.begin(), suite.cells.end(), [&](const SweepCell& s) {
+      return s.params["task"] == c.params["task"] && s.params["seed"] == c.params["seed"];
+    });
+    ASSERT_NE(same, suite.cells.end()) << c.name;
+    learner::TrainOptions expected = cell_options(same->params);
+    expected.steps = 1000000;
+    expected.curriculum["method"] = method;
+    EXPECT_EQ(learner::to_json(o), learner::to_json(expected)) << c.name;
+  }
+  EXPECT_EQ(per_method, (std::map<std::string, int>{{"random", 9}, {"vdiff-r", 9}}));
+}
+
 // The recipe ablation takes the suite's FetchPush seed-1 cell and puts one fixed recipe option at a
 // time back at the learner's default (what the option is when no one sets it): the action penalty,
 // the random actions and energy replay (configs/suite.yaml's comment names these three), and
