@@ -18,13 +18,15 @@ using testing::expert_success_rate;
 const std::filesystem::path kReference = reference::reference_dir();
 
 
-// The scripted experts' rates, seeds 1000..1099. Each bound is the expert's rate on Bullet over 500
-// episodes (seed sets 0, 1000, .., 4000 of 100; docs/results.md, "Expert rates over seed sets") less
-// three binomial standard deviations at 100 episodes, so that it holds on other seed sets too: Reach
-// and PickAndPlace 1.00, Push 0.894 (0.80: issue 2 asked 0.90, which seed sets 0, 2000, 3000 and 4000
-// miss; MuJoCo 0.916, bullet-f32 0.908), Slide 0.430 (0.28). The Slide expert measures its kick and tops it up, so MuJoCo's softer
-// kick (~80% of Bullet's speed) costs little. Single precision (bullet-f32) scatters the kicks: the
-// spread of the stopping distance along the aim is ~4x double's (docs/results.md).
+// The scripted experts' rates, seeds 1000..1099. Each bound is the expert's rate on its backend over
+// 500 episodes (seed sets 0, 1000, .., 4000 of 100; docs/results.md, "Expert rates over seed sets",
+// measured on the physics of 7b899b3, the armature on the joint's own diagonal) less three binomial
+// standard deviations at 100 episodes, rounded down, so that it holds on other seed sets too: Reach
+// 1.00; PickAndPlace 0.998 on all three (0.98); Push 0.872 on Bullet, 0.916 on MuJoCo, 0.874 in
+// single precision (issue 2 asked 0.90, which most seed sets miss); Slide 0.442, 0.312, 0.206. The
+// Slide expert measures its kick and tops it up, so MuJoCo's softer kick (~80% of Bullet's speed)
+// costs little. Single precision (bullet-f32) scatters the kicks: the spread of the stopping
+// distance along the aim is ~4x double's (docs/results.md).
 class FetchExperts : public ::testing::TestWithParam<std::string> {
  protected:
   double required(double bullet, double mujoco, double single_precision) const {
@@ -34,14 +36,14 @@ class FetchExperts : public ::testing::TestWithParam<std::string> {
 
 TEST_P(FetchExperts, ReachSucceeds) { EXPECT_GE(expert_success_rate("FetchReach-v1", 100, GetParam()), 0.99); }
 TEST_P(FetchExperts, PushSucceeds) {
-  EXPECT_GE(expert_success_rate("FetchPush-v1", 100, GetParam()), 0.80);
+  EXPECT_GE(expert_success_rate("FetchPush-v1", 100, GetParam()), required(0.77, 0.83, 0.77));
 }
 TEST_P(FetchExperts, PickAndPlaceSucceeds) {
-  EXPECT_GE(expert_success_rate("FetchPickAndPlace-v1", 100, GetParam()), 0.90);
+  EXPECT_GE(expert_success_rate("FetchPickAndPlace-v1", 100, GetParam()), 0.98);
 }
-// Slide over 500 episodes: 0.430 on Bullet, 0.320 on MuJoCo (softer kicks), 0.180 in single precision.
+// Slide over 500 episodes: 0.442 on Bullet, 0.312 on MuJoCo (softer kicks), 0.206 in single precision.
 TEST_P(FetchExperts, SlideSucceeds) {
-  EXPECT_GE(expert_success_rate("FetchSlide-v1", 100, GetParam()), required(0.28, 0.18, 0.06));
+  EXPECT_GE(expert_success_rate("FetchSlide-v1", 100, GetParam()), required(0.29, 0.17, 0.08));
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, FetchExperts, ::testing::ValuesIn(physics::backend_names()),

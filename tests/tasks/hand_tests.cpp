@@ -306,9 +306,11 @@ TEST(HandPhysics, TheBlockTheEggAndThePenStayInTheHandWithZeroAction) {
 
 TEST(HandExperts, TheReachExpertBringsTheTipsToTheGoal) {
   // Inverse kinematics (blind to the finger-thumb contacts) with an integral term on the servo
-  // targets: 0.170 over 500 episodes on Bullet (seed sets of 100: 0.12-0.23; docs/results.md,
-  // "Expert rates over seed sets"); the bound is that less three binomial standard deviations at 100.
-  EXPECT_GE(tasks::testing::expert_success_rate("HandReach-v0", 100), 0.05);
+  // targets: 0.410 over 500 episodes on Bullet (seed sets of 100: 0.34-0.49; 0.450 on our MuJoCo
+  // compile; docs/results.md, "Expert rates over seed sets"); the bound is that less three binomial
+  // standard deviations at 100. With the armature folded into the links' inertia (before 7b899b3)
+  // the expert reached 0.170, which this bound refuses.
+  EXPECT_GE(tasks::testing::expert_success_rate("HandReach-v0", 100), 0.26);
 }
 
 // The block's turn about the world's vertical axis from `from` to `to`, in (-pi, pi].
