@@ -6,7 +6,8 @@ and dg0..6, tasks.md), prints over its episodes:
 
   success     at the last step (the trace's own column);
   position    the last step's position within 1 cm of the goal's, and
-  rotation    its orientation within 0.1 rad (the task's two thresholds; either may be unused by a variant);
+  rotation    its whole orientation within 0.1 rad (the task's two thresholds; a variant may use only
+              one, and the pen's success ignores the turn about its own axis, which this counts);
   fell        episodes whose object came 5 cm below where it started (off the palm: the palm's cup
               is ~2 cm deep), and at which step it first did, in bins of 10 steps.
 
