@@ -204,11 +204,12 @@ void BulletWorld::build_body(int index) {
   data.body = std::make_unique<btRigidBody>(info);
   configure_object(data.body.get(), g.material, FrameRef::of_body(index));
   if (!desc.is_static) {
-    // Viscous damping c becomes Bullet's per-second velocity fraction: v *= (1 - d)^dt = exp(-c/m dt).
-    const double lin = 1 - std::exp(-desc.linear_damping / mass);
-    const double ang = 1 - std::exp(-desc.angular_damping / moments.mean());
-    data.body->setDamping(lin, ang);
+    data.body->setDamping(0, 0);  // applied by step() as MuJoCo does (BodyData)
     data.body->setSleepingThresholds(0, 0);
+    const double dt = scene_.timestep;
+    data.damped = desc.linear_damping > 0 || desc.angular_damping > 0;
+    data.keep_linear = mass / (mass + dt * desc.linear_damping);
+    for (int k = 0; k < 3; ++k) data.keep_angular[k] = moments[k] / (moments[k] + dt * desc.angular_damping);
   }
   world_->addRigidBody(data.body.get());
   if (desc.collision.empty()) data.body->setCollisionFlags(data.body->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);

@@ -1,5 +1,5 @@
-// The Bullet backend's physics step (servo torques and explicit passive joint forces, then
-// Bullet's step), its contact cache, dropped at every step() call (see bullet_world.cpp), and the
+// The Bullet backend's physics step (servo torques, explicit passive joint forces and free bodies'
+// damping, then Bullet's step), its contact cache, dropped at every step() call (see bullet_world.cpp), and the
 // contacts that cache holds.
 #include "bullet_world_impl.hpp"
 
@@ -53,6 +53,17 @@ void BulletWorld::step(int n) {
                               : std::max(0.0, p.own_inertia / scene_.timestep - p.damping)) * std::abs(v);
       const double friction = std::copysign(std::min(p.friction_loss, stopping), v);
       body->addJointTorque(p.link, -p.damping * v - friction);
+    }
+    for (BodyData& b : bodies_) {
+      if (!b.damped) continue;
+      // MuJoCo's Euler: v' = (M + dt C)^-1 (M v + dt f) before the constraints. Bullet adds dt g
+      // after this, so the linear part is kept as (v + dt g) k - dt g; the angular per principal
+      // axis, in the body's frame (Bullet's inertia is diagonal there).
+      btRigidBody* body = b.body.get();
+      const btVector3 gravity_step = body->getGravity() * btScalar(scene_.timestep);
+      body->setLinearVelocity((body->getLinearVelocity() + gravity_step) * btScalar(b.keep_linear) - gravity_step);
+      const btMatrix3x3& axes = body->getWorldTransform().getBasis();
+      body->setAngularVelocity(axes * (b.keep_angular * (body->getAngularVelocity() * axes)));
     }
     for (StepStartRows* rows : step_start_rows_) rows->capture_start_velocities();
     world_->stepSimulation(scene_.timestep, 0, scene_.timestep);

@@ -143,6 +143,12 @@ struct ArticulationData {
 struct BodyData {
   std::unique_ptr<btRigidBody> body;
   Pose principal;  // Bullet's centre-of-mass frame in the body frame
+  // Damping kept per step, MuJoCo's implicit Euler: m / (m + dt c), I_k / (I_k + dt c) per principal
+  // axis (BulletWorld::step applies them; Bullet's own damping is one fraction per second for all
+  // three axes, which rounds to a full stop for the hand's objects).
+  bool damped = false;
+  double keep_linear = 1;
+  btVector3 keep_angular{1, 1, 1};
 };
 
 // The contact rules of bullet_filter.cpp. The world installs them before it adds colliders

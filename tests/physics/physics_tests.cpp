@@ -409,6 +409,46 @@ TEST_P(Physics, JointDampingDecaysVelocityAtTheRateItSets) {
   EXPECT_NEAR(world->joint_velocity(0, 1), std::exp(-2.0), 0.01);
 }
 
+TEST_P(Physics, FreeBodyDampingIsImplicitPerPrincipalAxis) {
+  // A free body's damping c as MuJoCo's free joint damping="c" under its Euler integrator (damping
+  // implicit, as the test above): each step v' = m / (m + dt c) (v + dt g) and, about a principal
+  // axis k, w' = I_k / (I_k + dt c) w. The Shadow hand's objects have c = 0.01 on inertias of
+  // 1e-6..1e-4 kg m^2 (the pen's axial 1.4e-6), so dt c / I_k is 0.2..15: per axis, not as a mean,
+  // and not as exp(-c / I) per second, which is 1 - 1e-58 and rounds to a full stop each step.
+  const double mass = 0.05, c = 0.01;
+  const Vec3 half(0.04, 0.02, 0.01);  // principal moments 8.3e-6, 2.8e-5, 3.3e-5 kg m^2
+  const Inertial inertial = solid_box(mass, half);
+  const Pose turned{Vec3(0, 0, 1), Quat(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()))};
+  const Vec3 v0(0.3, -0.2, 0.1);
+  const double tolerance = GetParam() == "bullet-f32" ? 1e-5 : 1e-9;  // relative
+  for (int axis = 0; axis < 3; ++axis) {
+    Scene s;
+    s.timestep = 0.002;
+    Body b;
+    b.name = "bar";
+    b.pose = turned;
+    b.inertial = inertial;
+    b.collision.push_back(box(half));
+    b.linear_damping = b.angular_damping = c;
+    s.bodies.push_back(b);
+    auto world = make_world(s, GetParam());
+    const Vec3 w0 = turned.orientation * Vec3::Unit(axis) * 2.0;  // about a principal axis: no gyroscopic torque
+    world->set_body_state(0, turned, {v0, w0});
+    const double keep_linear = mass / (mass + s.timestep * c);
+    const double moment = inertial.inertia(axis, axis);
+    const double keep_angular = moment / (moment + s.timestep * c);
+    Vec3 v = v0;
+    for (int step = 1; step <= 10; ++step) {
+      world->step(1);
+      v = keep_linear * (v + s.timestep * s.gravity);
+      const Twist twist = world->frame_velocity(FrameRef::of_body(0));
+      const Vec3 w = w0 * std::pow(keep_angular, step);
+      EXPECT_NEAR((twist.angular - w).norm(), 0.0, tolerance * w0.norm()) << "axis " << axis << ", step " << step;
+      EXPECT_NEAR((twist.linear - v).norm(), 0.0, tolerance * v0.norm()) << "axis " << axis << ", step " << step;
+    }
+  }
+}
+
 TEST_P(Physics, StiffDampingOnALightLinkStaysStable) {
   // 1000 N·s/m on 10 g would explode if applied explicitly (c dt / m = 200).
   Scene s;
