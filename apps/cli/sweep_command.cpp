@@ -47,11 +47,12 @@ nlohmann::json identity(nlohmann::json params) {
 }
 
 // How a cell stands: its record, corrected by its lock (a record left "running" by a killed
-// process is interrupted: pending) and by its budget (done at fewer steps than now asked: pending).
+// process is interrupted: pending) and by its run directory's metrics (done at fewer steps than now
+// asked, or with the directory removed to run it again: pending).
 CellRecord current(const fs::path& dir, const SweepCell& cell, std::int64_t total_steps) {
   const std::optional<CellRecord> record = read_cell_record(dir, cell.name);
   CellRecord r = record.value_or(new_cell_record(cell.name, cell.params));
-  r.env_steps = std::max(r.env_steps, metrics_env_steps(cell_dir(dir, cell.name)));
+  r.env_steps = metrics_env_steps(cell_dir(dir, cell.name));
   // Without a record (a clone of committed results: config.json and metrics.csv only), a cell
   // whose metrics reach its budget is done.
   if (!record && total_steps > 0 && r.env_steps >= total_steps) r.state = CellState::Done;

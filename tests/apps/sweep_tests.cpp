@@ -303,6 +303,27 @@ TEST_F(Sweeps, ARaisedBudgetResumesEachCellFromItsCheckpointExactly) {
   EXPECT_NE(status.out.find("0 running, 0 failed, 1 pending"), std::string::npos) << status.out;
 }
 
+TEST_F(Sweeps, ACellWhoseRunDirectoryWasRemovedRunsAgain) {
+  // Removing a finished cell's directory is how a user reruns it (after a physics fix, say): its
+  // record still says done, but nothing on disk is, so the next run starts it afresh.
+  TempDir dir("sweep_removed");
+  write(dir / "s.yaml", "name: removed\ndefaults: {task: FetchReach-v1, steps: 250, eval_every: 250, eval_episodes: 2, "
+                        "hidden: [16], batch_size: 16}\ngrid:\n  seed: [1, 2]\n");
+  ASSERT_EQ(run({"sweep", "run", (dir / "s.yaml").string(), "--out", (dir / "out").string()}).code, 0);
+  const fs::path removed = dir / "out" / "FetchReach-v1" / "seed=1";
+  const auto before = metrics(removed);
+  ASSERT_EQ(before.size(), 2u);
+  fs::remove_all(removed);
+  EXPECT_NE(run({"sweep", "status", (dir / "out").string()}).out.find("1 done, 0 running, 0 failed, 1 pending"),
+            std::string::npos);
+  const auto r = run({"sweep", "run", (dir / "s.yaml").string(), "--out", (dir / "out").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(metrics(removed), before);
+  EXPECT_NE(read(removed / "log.txt").find("starting FetchReach-v1/seed=1"), std::string::npos) << read(removed / "log.txt");
+  const std::string other = read(dir / "out" / "FetchReach-v1" / "seed=2" / "log.txt");
+  EXPECT_EQ(other.find("starting", other.find("starting") + 1), std::string::npos) << "the other cell ran again:\n" << other;
+}
+
 TEST_F(Sweeps, AChangedCellIsRefusedNamingItAndNothingIsWritten) {
   TempDir dir("sweep_changed");
   const std::string head = "defaults: {task: FetchReach-v1, steps: 250, eval_every: 250, eval_episodes: 2, "
