@@ -20,6 +20,12 @@ target_compile_features(goalbench_reference PUBLIC cxx_std_20)
 target_compile_definitions(goalbench_reference
   PUBLIC GOALBENCH_REFERENCE_DIR_DEFAULT="${GOALBENCH_REFERENCE_DIR}")
 
+# One control step of a HandManipulate task from another backend's traced state (issue 22, item 4;
+# the header says how). Uses the hand task's class, so the tasks' private headers.
+add_executable(goalbench_hand_transplant hand_transplant.cpp)
+target_include_directories(goalbench_hand_transplant PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(goalbench_hand_transplant PRIVATE goalbench_tasks)
+
 # ---- Microbenchmarks (Google Benchmark, GOALBENCH_BENCH) ------------------------------------
 # Reserved for the lead; add the benchmark targets below this line.
 if(GOALBENCH_BENCH)

@@ -196,7 +196,11 @@ Eigen::Matrix<double, HandEnv::kJoints, 1> HandEnv::joint_positions() const {
 }
 
 void HandEnv::set_joint_positions(const Eigen::Matrix<double, kJoints, 1>& q) {
-  for (int i = 0; i < kJoints; ++i) world().set_joint_state(robot_, joint_links_[i], q[i], 0.0);
+  set_joint_state(q, Eigen::Matrix<double, kJoints, 1>::Zero());
+}
+
+void HandEnv::set_joint_state(const Eigen::Matrix<double, kJoints, 1>& q, const Eigen::Matrix<double, kJoints, 1>& v) {
+  for (int i = 0; i < kJoints; ++i) world().set_joint_state(robot_, joint_links_[i], q[i], v[i]);
 }
 
 Eigen::Matrix<double, HandEnv::kJoints, 1> HandEnv::joint_velocities() const {

@@ -32,6 +32,9 @@ class HandEnv : public Env {
   Eigen::Matrix<double, kJoints, 1> joint_velocities() const;
   // Puts the joints at q at rest (a write for resets and tests; the servos keep their targets).
   void set_joint_positions(const Eigen::Matrix<double, kJoints, 1>& q);
+  // Puts the joints at q moving at v (bench/hand_transplant.cpp starts a step from another
+  // backend's state with it).
+  void set_joint_state(const Eigen::Matrix<double, kJoints, 1>& q, const Eigen::Matrix<double, kJoints, 1>& v);
   // Fingertip positions (the reference's S_fftip ... S_thtip sites), world frame, in that order.
   std::array<physics::Vec3, kTips> tip_positions() const;
   physics::Vec3 palm_position() const;
