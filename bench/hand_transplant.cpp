@@ -144,6 +144,12 @@ int main(int argc, char** argv) {
     };
     Mean qpos, qvel, pos, lin, ang, own_qvel, own_lin, own_ang, overlap;
     std::vector<double> overlaps;
+    struct Split {
+      long n = 0;
+      Vec3 bias = Vec3::Zero();
+      double angular = 0, own_angular = 0;
+    };
+    std::map<std::string, Split> by_touch;
     Vec3 change_trace = Vec3::Zero(), change_here = Vec3::Zero();
     Joints qvel_by_joint = Joints::Zero();
     long pairs = 0;
@@ -162,6 +168,18 @@ int main(int argc, char** argv) {
         if (c.a == FrameRef::of_body(object) || c.b == FrameRef::of_body(object)) deepest = std::min(deepest, c.distance);
       overlap.add(-deepest);
       overlaps.push_back(-deepest);
+      // What the object touches, by part of the hand (the link name's first two letters: pa(lm),
+      // ff, mf, rf, lf, th; fo(rearm), wr(ist)), to split the errors by it.
+      std::string touching;
+      for (const auto& c : world.contacts()) {
+        const FrameRef other = c.a == FrameRef::of_body(object) ? c.b : c.b == FrameRef::of_body(object) ? c.a : c.a;
+        if (!(c.a == FrameRef::of_body(object) || c.b == FrameRef::of_body(object)) || c.distance > 0) continue;
+        std::string part = other.kind == FrameRef::Kind::Link
+                               ? world.scene().articulations[other.owner].links[other.link].name.substr(0, 2)
+                               : world.scene().bodies[other.owner].name.substr(0, 2);
+        if (touching.find(part) == std::string::npos) touching += (touching.empty() ? "" : "+") + part;
+      }
+      if (touching.empty()) touching = "(nothing)";
       const auto result = env->step(Eigen::Map<const Eigen::VectorXd>(to.action.data(), spec.action_dim));
       const Eigen::VectorXd& o = result.observation.observation;
       for (int i = 0; i < J; ++i) {
@@ -180,6 +198,11 @@ int main(int argc, char** argv) {
       own_ang.add((ang_to - ang_from).norm());
       change_trace += lin_to - lin_from;
       change_here += lin_here - lin_from;
+      Split& split = by_touch[touching];
+      ++split.n;
+      split.bias += lin_here - lin_to;
+      split.angular += (ang_here - ang_to).norm();
+      split.own_angular += (ang_to - ang_from).norm();
       ++pairs;
     }
     if (pairs == 0) throw std::runtime_error(trace + ": no consecutive rows of one episode");
@@ -200,6 +223,16 @@ int main(int argc, char** argv) {
     std::printf("  object velocity change per step, mean: trace (%+.4f, %+.4f, %+.4f), here (%+.4f, %+.4f, %+.4f) m/s\n",
                 change_trace.x() / pairs, change_trace.y() / pairs, change_trace.z() / pairs, change_here.x() / pairs,
                 change_here.y() / pairs, change_here.z() / pairs);
+    std::vector<std::pair<long, std::string>> order;
+    for (const auto& [name, split] : by_touch) order.emplace_back(-split.n, name);
+    std::sort(order.begin(), order.end());
+    std::printf("  by what the object touches (the 8 most frequent): share, object velocity bias here - trace (m/s), angular error / own change (rad/s)\n");
+    for (std::size_t k = 0; k < order.size() && k < 8; ++k) {
+      const Split& split = by_touch[order[k].second];
+      std::printf("    %-22s %5.3f  (%+.4f, %+.4f, %+.4f)  %.3f / %.3f\n", order[k].second.c_str(), double(split.n) / pairs,
+                  split.bias.x() / split.n, split.bias.y() / split.n, split.bias.z() / split.n, split.angular / split.n,
+                  split.own_angular / split.n);
+    }
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "goalbench_hand_transplant: " << e.what() << '\n';
