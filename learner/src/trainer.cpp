@@ -479,7 +479,8 @@ void Trainer::run(std::ostream* progress, bool live) {
         *progress << spec_.id << "  steps " << env_steps_ << "  updates " << updates_ << "  success " << row.success_rate
                   << "  " << std::fixed << std::setprecision(0) << row.env_steps_per_s << " steps/s  "
                   << row.updates_per_s << " updates/s  " << std::setprecision(1) << now << " s" << std::defaultfloat
-                  << std::setprecision(6) << '\n';
+                  << std::setprecision(6) << '\n'
+                  << std::flush;  // a sweep cell's log.txt is a file: a user tails it
       show(true);
     }
   }

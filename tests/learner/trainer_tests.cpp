@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -89,6 +90,37 @@ TEST(Trainer, WritesTheRunDirectory) {
   EXPECT_DOUBLE_EQ(*read.gamma, 0.98);
   for (const auto& f : fs::directory_iterator(dir))
     EXPECT_EQ(f.path().string().find(".tmp"), std::string::npos) << f.path();
+}
+
+// A stream that records what it holds each time it is flushed.
+class FlushRecorder : public std::stringbuf {
+ public:
+  std::vector<std::string> at_flush;
+
+ protected:
+  int sync() override {
+    at_flush.push_back(str());
+    return 0;
+  }
+};
+
+TEST(Trainer, EachEvaluationLineIsFlushedAsItIsWritten) {
+  // A sweep cell's log.txt is a file, which buffers: without a flush a user tailing a 30-minute
+  // run sees nothing until its end.
+  const std::string dir = fresh_dir("flushed_log");
+  FlushRecorder buffer;
+  std::ostream log(&buffer);
+  Trainer t(small_run(600), dir);
+  t.run(&log, false);
+  ASSERT_EQ(buffer.at_flush.size() >= 3, true) << buffer.str();
+  for (int k = 1; k <= 3; ++k) {
+    const std::string steps = "steps " + std::to_string(200 * k);
+    const bool flushed = std::any_of(buffer.at_flush.begin(), buffer.at_flush.end(), [&](const std::string& held) {
+      return held.find(steps) != std::string::npos && held.back() == '\n' &&
+             held.find("steps " + std::to_string(200 * (k + 1))) == std::string::npos;
+    });
+    EXPECT_TRUE(flushed) << "the evaluation at " << 200 * k << " steps was not flushed on its own:\n" << buffer.str();
+  }
 }
 
 // A configuration written before the update split its batch (the option then named
