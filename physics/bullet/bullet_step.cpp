@@ -1,6 +1,6 @@
 // The Bullet backend's physics step (servo torques, explicit passive joint forces and free bodies'
-// damping, then Bullet's step), its contact cache, dropped at every step() call (see bullet_world.cpp), and the
-// contacts that cache holds.
+// damping, then Bullet's step), its contact cache, dropped at every step() call (see
+// bullet_world.cpp), and the contacts that cache holds.
 #include "bullet_world_impl.hpp"
 
 #include <cmath>
