@@ -172,8 +172,9 @@ int main(int argc, char** argv) {
       // ff, mf, rf, lf, th; fo(rearm), wr(ist)), to split the errors by it.
       std::string touching;
       for (const auto& c : world.contacts()) {
-        const FrameRef other = c.a == FrameRef::of_body(object) ? c.b : c.b == FrameRef::of_body(object) ? c.a : c.a;
-        if (!(c.a == FrameRef::of_body(object) || c.b == FrameRef::of_body(object)) || c.distance > 0) continue;
+        const bool on_a = c.a == FrameRef::of_body(object), on_b = c.b == FrameRef::of_body(object);
+        if (!(on_a || on_b) || c.distance > 0) continue;
+        const FrameRef other = on_a ? c.b : c.a;
         std::string part = other.kind == FrameRef::Kind::Link
                                ? world.scene().articulations[other.owner].links[other.link].name.substr(0, 2)
                                : world.scene().bodies[other.owner].name.substr(0, 2);
