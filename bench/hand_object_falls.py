@@ -9,7 +9,9 @@ and dg0..6, tasks.md), prints over its episodes:
   rotation    its whole orientation within 0.1 rad (the task's two thresholds; a variant may use only
               one, and the pen's success ignores the turn about its own axis, which this counts);
   fell        episodes whose object came 5 cm below where it started (off the palm: the palm's cup
-              is ~2 cm deep), and at which step it first did, in bins of 10 steps.
+              is ~2 cm deep), and at which step it first did, in bins of 10 steps;
+  lost        those of them that do not end on the goal (a policy that swings the object down
+              with the wrist and back takes it 5 cm low without losing it).
 
 The same policy traced on two backends shows whether the physics holds the object alike:
 
@@ -51,10 +53,11 @@ def summary(path):
         success += row["success"] in ("1", "1.0", "true")
         position += math.dist(ag[:3], dg[:3]) < 0.01
         rotation += angle(ag[3:], dg[3:]) < 0.1
+    lost = sum(1 for e in fell_at if last[e]["success"] not in ("1", "1.0", "true"))
     bins = collections.Counter(min(t // 10, 9) for t in fell_at.values())
     steps = " ".join(f"{10 * k}-{10 * k + 9}:{bins[k]}" for k in range(10))
     return (f"{path}: {n} episodes; success {success / n:.3f}, position {position / n:.3f}, "
-            f"rotation {rotation / n:.3f}; fell {len(fell_at)} ({len(fell_at) / n:.3f}), first at steps {steps}")
+            f"rotation {rotation / n:.3f}; fell {len(fell_at)} ({len(fell_at) / n:.3f}), lost {lost}, first at steps {steps}")
 
 
 if __name__ == "__main__":
