@@ -161,25 +161,25 @@ int main(int argc, char** argv) {
       if (max_pairs >= 0 && pairs >= max_pairs) break;
       if (pairs % 40 == 0) env->reset(static_cast<std::uint64_t>(pairs));  // keeps the episode away from its step limit
       put(from.obs);
-      // The deepest overlap of the object with anything in the state as given: MuJoCo's contacts
-      // are soft and rest overlapped, which Bullet pushes apart.
+      // In the state as given: the object's deepest overlap with anything (MuJoCo's contacts are
+      // soft and rest overlapped, which Bullet pushes apart), and what it touches, by part of the
+      // hand (the link name's first two letters: pa(lm), ff, mf, rf, lf, th; fo(rearm), wr(ist)),
+      // to split the errors by it.
       double deepest = 0;
-      for (const auto& c : world.contacts())
-        if (c.a == FrameRef::of_body(object) || c.b == FrameRef::of_body(object)) deepest = std::min(deepest, c.distance);
-      overlap.add(-deepest);
-      overlaps.push_back(-deepest);
-      // What the object touches, by part of the hand (the link name's first two letters: pa(lm),
-      // ff, mf, rf, lf, th; fo(rearm), wr(ist)), to split the errors by it.
       std::string touching;
       for (const auto& c : world.contacts()) {
         const bool on_a = c.a == FrameRef::of_body(object), on_b = c.b == FrameRef::of_body(object);
-        if (!(on_a || on_b) || c.distance > 0) continue;
+        if (!(on_a || on_b)) continue;
+        deepest = std::min(deepest, c.distance);
+        if (c.distance > 0) continue;
         const FrameRef other = on_a ? c.b : c.a;
         std::string part = other.kind == FrameRef::Kind::Link
                                ? world.scene().articulations[other.owner].links[other.link].name.substr(0, 2)
                                : world.scene().bodies[other.owner].name.substr(0, 2);
         if (touching.find(part) == std::string::npos) touching += (touching.empty() ? "" : "+") + part;
       }
+      overlap.add(-deepest);
+      overlaps.push_back(-deepest);
       if (touching.empty()) touching = "(nothing)";
       const auto result = env->step(Eigen::Map<const Eigen::VectorXd>(to.action.data(), spec.action_dim));
       const Eigen::VectorXd& o = result.observation.observation;
