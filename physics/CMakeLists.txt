@@ -17,6 +17,7 @@ set(BULLET_WORLD_SOURCES
   bullet/drive_constraints.cpp
   bullet/contact_solver.cpp
   bullet/contact_solver_sweeps.cpp
+  bullet/contact_solver_soft.cpp
   bullet/tree_dynamics.cpp)
 add_library(goalbench_physics
   src/scene.cpp

@@ -230,6 +230,71 @@ void BulletWorld::build_welds() {
   }
 }
 
+// MuJoCo's body_invweight0 (engine_setconst.c) of a body on Bullet link `link` of articulation
+// `index` (-1: the base) whose centre of mass is `com` in the link's frame: the means of the
+// diagonals of J M^-1 J^T for its translation and its rotation, with every joint at 0 (the model's
+// qpos0) and M with the joints' armature; 0 for a body that cannot move.
+std::array<double, 2> BulletWorld::inverse_weight_at_zero(int index, int link, const btVector3& com) {
+  ArticulationData& a = articulations_[index];
+  btMultiBody* body = a.body.get();
+  if (link < 0 && body->hasFixedBase()) return {0, 0};
+  const int links = body->getNumLinks();
+  const int width = body->getNumDofs() + 6;
+  std::vector<btScalar> positions(links);
+  for (int l = 0; l < links; ++l) {
+    positions[l] = body->getJointPos(l);
+    body->setJointPos(l, 0);
+  }
+  update_kinematics(index);
+  btAlignedObjectArray<btScalar> scratch_r;
+  btAlignedObjectArray<btVector3> scratch_v;
+  btAlignedObjectArray<btMatrix3x3> scratch_m;
+  TreeDynamics tree;
+  const bool factorised = TreeDynamics::applies(*body);
+  if (factorised) {
+    std::vector<btScalar> armature(links);
+    for (int l = 0; l < links; ++l) armature[l] = btScalar(scene_.articulations[index].links[a.moving[l]].joint.armature);
+    tree.factorise(*body, armature.data());
+  } else {  // Bullet's own passes, whose articulated inertia carries the armature folded onto the links
+    body->computeAccelerationsArticulatedBodyAlgorithmMultiDof(0, scratch_r, scratch_v, scratch_m, false, false, false);
+  }
+  const btTransform frame = link < 0 ? body->getBaseWorldTransform() : body->getLink(link).m_cachedWorldTransform;
+  const btVector3 point = frame * com;
+  std::vector<btScalar> jacobian(width), response(width);
+  std::array<double, 2> trace{0, 0};
+  for (int part = 0; part < 2; ++part)
+    for (int axis = 0; axis < 3; ++axis) {
+      btVector3 direction(0, 0, 0), zero(0, 0, 0);
+      direction[axis] = 1;
+      const btVector3& angular = part == 1 ? direction : zero;
+      const btVector3& linear = part == 0 ? direction : zero;
+      if (factorised) {
+        tree.jacobian(link, point, angular, linear, jacobian.data());
+        tree.solve(jacobian.data(), response.data());
+      } else {
+        body->fillConstraintJacobianMultiDof(link, point, angular, linear, jacobian.data(), scratch_r, scratch_v,
+                                             scratch_m);
+        body->calcAccelerationDeltasMultiDof(jacobian.data(), response.data(), scratch_r, scratch_v);
+      }
+      for (int i = 0; i < width; ++i) trace[part] += jacobian[i] * response[i] / 3;
+    }
+  for (int l = 0; l < links; ++l) body->setJointPos(l, positions[l]);  // (a pass with dt = 0 moves no velocity)
+  update_kinematics(index);
+  return trace;
+}
+
+// Every collider's body's translational weight, for MuJoCo's contact law: a free body's is 1/m, a
+// static one's 0; Bullet's links are the moving owners of fixed links merged into them, so a merged
+// link's geoms take their owner's.
+void BulletWorld::find_inverse_weights() {
+  if (scene_.contact_law != ContactLaw::MuJoCo) return;  // Bullet's law weighs nothing
+  for (const BodyData& b : bodies_) collider_weight_[b.body.get()] = b.body->getInvMass();
+  for (std::size_t index = 0; index < articulations_.size(); ++index)
+    for (const auto& collider : articulations_[index].colliders)
+      collider_weight_[collider.get()] =
+          inverse_weight_at_zero(static_cast<int>(index), collider->m_link, btVector3(0, 0, 0))[0];
+}
+
 // Our solver rows: the world solves them, each physics step starts them, the articulation owns them.
 void BulletWorld::add_rows(ArticulationData& a, std::unique_ptr<StepStartRows> rows) {
   world_->addMultiBodyConstraint(rows.get());

@@ -1,11 +1,15 @@
 // The Bullet backend's contact rules: which colliders meet (a pair filter decided once per world,
-// a dispatcher and a broad phase that ask it), and how their contacts behave (MuJoCo's friction
-// combination, contact softness and pyramidal cone, through Bullet's global contact callbacks).
+// a dispatcher and a broad phase that ask it), and how their contacts behave: MuJoCo's friction
+// combination through Bullet's global contact callbacks, and either Bullet's law (a CFM and the
+// pyramid per point, set in contact_added) or MuJoCo's (the pair's softness, inverse weights and
+// point count, which the solver asks the filter for: ContactLaws).
 #include "bullet_world_impl.hpp"
 
 #include <BulletCollision/BroadphaseCollision/btSimpleBroadphase.h>
 #include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
 #include <BulletCollision/CollisionDispatch/btManifoldResult.h>
+#include <BulletCollision/CollisionShapes/btCompoundShape.h>
+#include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
 
 #include <cmath>
 #include <stdexcept>
@@ -13,14 +17,12 @@
 namespace goalbench::physics::bullet {
 namespace {
 
-// MuJoCo's contacts are soft: regularised by (1 - d) / d of the impedance d, pulled back on the time
-// scale tc, so a body pressed on a surface sinks ~ g tc^2 (1 - d) / d and creeps where a force pulls
-// it (the Fetch gripper settling on the table). Bullet regularises impulses by a CFM where MuJoCo
-// regularises accelerations against a diagonal approximation of the inverse inertia, so the CFM
-// follows that compliance with one constant, measured on the Fetch gripper pressed on the table
-// (it sinks and creeps as the reference's does). As the CFM is absolute where MuJoCo's
-// regulariser scales with the inverse inertia, much lighter or heavier parts than the gripper
-// behave less alike.
+// Bullet's law (ContactLaw::Bullet, pybullet's scenes): a contact's rows get a CFM from its
+// softness. Bullet regularises impulses by a CFM where MuJoCo regularises accelerations against a
+// diagonal approximation of the inverse inertia, so the CFM follows MuJoCo's compliance
+// (1 - d) / d with one constant, measured once on the Fetch gripper pressed on the table. Such a CFM
+// is absolute: light parts meet stiffer contacts than MuJoCo's, heavy ones softer. MuJoCo's law
+// (contact_solver_soft.cpp) has none of this.
 constexpr double kContactCfmPerCompliance = 0.0086;
 double contact_cfm(const ContactSoftness& c) {
   const double d = c.impedance_max;
@@ -31,8 +33,9 @@ double contact_cfm(const ContactSoftness& c) {
 // A world's contact rules, which every collider reaches through its user pointer. Pairs the
 // description excludes, and static-with-static, never reach the narrow phase; links of one multibody
 // meet only where the description pairs them or the multibody self-collides. It also keeps each
-// collider's contact softness and the scene's friction cone, for contact_added.
-class PairFilter : public btOverlapFilterCallback {
+// collider's contact softness and inverse weight and the scene's contact law and friction cone, for
+// contact_added and the solver.
+class PairFilter final : public btOverlapFilterCallback, public ContactLaws {
  public:
   struct Pair {
     const btCollisionObject* a;
@@ -41,10 +44,14 @@ class PairFilter : public btOverlapFilterCallback {
   };
   // `colliders` are every collision object of the world; each gets its place in the pair table.
   PairFilter(std::vector<Pair> excluded, std::vector<Pair> included,
-             std::unordered_map<const btCollisionObject*, ContactSoftness> softness, bool pyramidal,
+             std::unordered_map<const btCollisionObject*, ContactSoftness> softness,
+             std::unordered_map<const btCollisionObject*, double> weight,
+             std::unordered_map<const btCollisionShape*, ShapeType> shape_types, ContactLaw law, bool pyramidal,
              const std::vector<btCollisionObject*>& colliders)
       : excluded_(std::move(excluded)), included_(std::move(included)), softness_(std::move(softness)),
-        pyramidal_(pyramidal), count_(colliders.size()), collides_(count_ * count_), paired_(count_ * count_) {
+        weight_(std::move(weight)), shape_types_(std::move(shape_types)), law_(law), pyramidal_(pyramidal),
+        count_(colliders.size()),
+        collides_(count_ * count_), paired_(count_ * count_) {
     // Decided once per pair: the broad phase asks for every overlapping pair at every physics step.
     for (std::size_t i = 0; i < count_; ++i) colliders[i]->setUserIndex3(static_cast<int>(i));
     for (std::size_t i = 0; i < count_; ++i)
@@ -58,7 +65,18 @@ class PairFilter : public btOverlapFilterCallback {
   }
 
   const ContactSoftness& softness(const btCollisionObject* o) const { return softness_.at(o); }
-  bool pyramidal() const { return pyramidal_; }
+  bool pyramidal() const override { return pyramidal_; }
+  bool mujoco_law() const { return law_ == ContactLaw::MuJoCo; }
+  std::optional<SoftContact> soft(const btCollisionObject* a, const btCollisionObject* b) const override {
+    if (law_ != ContactLaw::MuJoCo) return std::nullopt;
+    return SoftContact{mix(softness_.at(a), softness_.at(b)), weight_.at(a) + weight_.at(b)};
+  }
+
+  int mujoco_points(const btPersistentManifold& manifold) const override {
+    if (manifold.getNumContacts() == 0) return 0;
+    const btManifoldPoint& p = manifold.getContactPoint(0);
+    return mujoco_contacts(shape_type(manifold.getBody0(), p.m_index0), shape_type(manifold.getBody1(), p.m_index1));
+  }
 
   bool needBroadphaseCollision(btBroadphaseProxy* p0, btBroadphaseProxy* p1) const override {
     if (!(p0->m_collisionFilterGroup & p1->m_collisionFilterMask) ||
@@ -90,6 +108,39 @@ class PairFilter : public btOverlapFilterCallback {
   }
   std::vector<Pair> excluded_, included_;
   std::unordered_map<const btCollisionObject*, ContactSoftness> softness_;
+  // The description's type of the shape a point of `o` lies on: `index` picks a compound's child.
+  std::optional<ShapeType> shape_type(const btCollisionObject* o, int index) const {
+    const btCollisionShape* shape = o->getCollisionShape();
+    if (shape->isCompound()) {
+      const auto* compound = static_cast<const btCompoundShape*>(shape);
+      if (index < 0 || index >= compound->getNumChildShapes()) return std::nullopt;
+      shape = compound->getChildShape(index);
+    }
+    const auto found = shape_types_.find(shape);
+    return found == shape_types_.end() ? std::nullopt : std::optional<ShapeType>(found->second);
+  }
+  // MuJoCo's mjCOLLISIONFUNC table (engine_collision_driver.c) and what its colliders return at
+  // most (engine_collision_primitive.c, engine_collision_box.c; mjc_Convex, MPR, returns one),
+  // capped at the four points of Bullet's manifold.
+  static int mujoco_contacts(std::optional<ShapeType> a, std::optional<ShapeType> b) {
+    if (!a || !b) return 1;
+    if (*b == ShapeType::Plane) std::swap(a, b);
+    if (*a == ShapeType::Plane) {
+      switch (*b) {
+        case ShapeType::Sphere: case ShapeType::Ellipsoid: return 1;
+        case ShapeType::Capsule: return 2;
+        default: return 4;  // cylinder, box, mesh (mjc_PlaneConvex takes a mesh's vertices)
+      }
+    }
+    const auto is = [&](ShapeType x, ShapeType y) { return (*a == x && *b == y) || (*a == y && *b == x); };
+    if (is(ShapeType::Capsule, ShapeType::Capsule) || is(ShapeType::Capsule, ShapeType::Box)) return 2;
+    if (is(ShapeType::Box, ShapeType::Box)) return 4;
+    return 1;
+  }
+
+  std::unordered_map<const btCollisionObject*, double> weight_;
+  std::unordered_map<const btCollisionShape*, ShapeType> shape_types_;
+  ContactLaw law_;
   bool pyramidal_;
   std::size_t count_;
   std::vector<char> collides_, paired_;  // count_ x count_, by user index 3
@@ -103,6 +154,7 @@ bool frictionless_pair(const btCollisionObject* a, const btCollisionObject* b) {
 }
 const ContactSoftness& softness_of(const btCollisionObject* o) { return filter_of(o)->softness(o); }
 bool pyramidal_world(const btCollisionObject* o) { return filter_of(o)->pyramidal(); }
+bool mujoco_law_world(const btCollisionObject* o) { return filter_of(o)->mujoco_law(); }
 
 // MuJoCo combines the frictions of two geoms by taking the larger one; an explicit frictionless
 // pair (condim 1) has none.
@@ -118,16 +170,18 @@ btScalar larger_spinning(const btCollisionObject* a, const btCollisionObject* b)
 
 bool is_link(const btCollisionObject* o) { return btMultiBodyLinkCollider::upcast(o) != nullptr; }
 
-// Every new contact point takes the CFM of its pair's softness. MuJoCo's pyramidal cone bounds the
-// sliding friction by |f . t1| + |f . t2| <= mu N, with t1, t2 the tangent axes of MuJoCo's contact
-// frame (mju_makeFrame: t1 from world y, or from z when the normal is near y; t2 = n x t1). Two
-// friction rows along (t1 +- t2) / sqrt(2), each bounded by mu N / sqrt(2), bound exactly that
-// square. Bullet's multibody solver sets its own directions on link contacts (a circular cone), so
-// only contacts between bodies of a pyramidal scene take it.
+// Under Bullet's law every new contact point takes the CFM of its pair's softness (MuJoCo's law
+// sets up its rows in the solver). MuJoCo's pyramidal cone bounds the sliding friction by
+// |f . t1| + |f . t2| <= mu N, with t1, t2 the tangent axes of MuJoCo's contact frame
+// (mju_makeFrame: t1 from world y, or from z when the normal is near y; t2 = n x t1). Two friction
+// rows along (t1 +- t2) / sqrt(2), each bounded by mu N / sqrt(2), bound exactly that square.
+// Bullet's multibody solver sets its own directions on link contacts (a circular cone), so under
+// Bullet's law only contacts between bodies of a pyramidal scene take it.
 bool contact_added(btManifoldPoint& cp, const btCollisionObjectWrapper* aw, int, int, const btCollisionObjectWrapper* bw,
                    int, int) {
   const btCollisionObject* a = aw->getCollisionObject();
   const btCollisionObject* b = bw->getCollisionObject();
+  if (mujoco_law_world(a)) return true;
   cp.m_contactCFM = contact_cfm(mix(softness_of(a), softness_of(b)));
   cp.m_contactPointFlags |= BT_CONTACT_FLAG_HAS_CONTACT_CFM;
   if (is_link(a) || is_link(b) || !pyramidal_world(a)) return true;
@@ -238,7 +292,7 @@ void BulletWorld::install_pair_filter() {
   // softest pair's that involves a link (in the task scenes all such pairs are alike).
   double link_friction_cfm = 0;
   for (const auto& [x, sx] : collider_softness_)
-    if (is_link(x))
+    if (is_link(x) && scene_.contact_law == ContactLaw::Bullet)
       for (const auto& [y, sy] : collider_softness_)
         if (y != x) link_friction_cfm = std::max(link_friction_cfm, contact_cfm(mix(sx, sy)));
   world_->getSolverInfo().m_frictionCFM = link_friction_cfm;
@@ -247,7 +301,9 @@ void BulletWorld::install_pair_filter() {
     for (auto& c : a.colliders) colliders.push_back(c.get());
   for (auto& b : bodies_) colliders.push_back(b.body.get());
   auto filter = std::make_unique<PairFilter>(std::move(excluded), std::move(included), std::move(collider_softness_),
+                                             std::move(collider_weight_), std::move(shape_types_), scene_.contact_law,
                                              scene_.friction_cone == FrictionCone::Pyramidal, colliders);
+  solver_->set_contact_laws(filter.get());
   world_->getPairCache()->setOverlapFilterCallback(filter.get());
   for (btCollisionObject* c : colliders) c->setUserPointer(filter.get());
   filter_ = std::move(filter);

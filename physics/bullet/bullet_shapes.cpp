@@ -85,6 +85,7 @@ btCollisionShape* BulletWorld::make_shape(const Shape& s, const std::string& own
   }
   if (!shape) throw std::invalid_argument("bullet: " + owner + ": unsupported shape");
   shape->setMargin(kMargin);
+  shape_types_[shape.get()] = s.type;
   shapes_.push_back(std::move(shape));
   return shapes_.back().get();
 }

@@ -32,7 +32,14 @@ void BulletWorld::drop_contact_caches() {
 void BulletWorld::step(int n) {
   drop_contact_caches();
   contacts_stale_ = false;
+  const bool mujoco_law = scene_.contact_law == ContactLaw::MuJoCo;
   for (int k = 0; k < n; ++k) {
+    if (mujoco_law) {  // MuJoCo's reference accelerations take the velocities before anything acts
+      start_velocities_.clear();
+      for (const auto& a : articulations_) start_velocities_.capture(a.body.get());
+      for (const BodyData& b : bodies_)
+        if (b.body->getInvMass() > 0) start_velocities_.capture(b.body.get());
+    }
     for (std::size_t s = 0; s < scene_.servos.size(); ++s) {
       const PositionServo& servo = scene_.servos[s];
       btMultiBody* body = articulations_[servo.articulation].body.get();

@@ -22,7 +22,7 @@ BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
   configuration_ = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher_ = make_pair_dispatcher(configuration_.get());
   broadphase_ = make_filtered_broadphase();
-  solver_ = std::make_unique<ContactSolver>(trees_);
+  solver_ = std::make_unique<ContactSolver>(trees_, start_velocities_);
   world_ = std::make_unique<MultiBodyWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(), configuration_.get(),
                                             trees_);
   world_->setGravity(bt(scene_.gravity));
@@ -41,6 +41,7 @@ BulletWorld::BulletWorld(const Scene& scene) : scene_(scene) {
   for (std::size_t i = 0; i < scene_.articulations.size(); ++i) build_articulation(static_cast<int>(i));
   for (std::size_t i = 0; i < scene_.bodies.size(); ++i) build_body(static_cast<int>(i));
 
+  find_inverse_weights();
   install_pair_filter();
 
   controls_.assign(scene_.servos.size(), 0.0);

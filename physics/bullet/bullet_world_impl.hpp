@@ -26,6 +26,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <array>
 #include <memory>
 #include <string>
 #include <unordered_map>
@@ -198,6 +199,8 @@ class BulletWorld final : public World {
   void build_body(int index);
   void build_welds();
   void add_rows(ArticulationData& a, std::unique_ptr<StepStartRows> rows);
+  std::array<double, 2> inverse_weight_at_zero(int articulation, int link, const btVector3& com);
+  void find_inverse_weights();
   // bullet_step.cpp
   void update_kinematics(int articulation);
   void drop_contact_caches();
@@ -211,10 +214,13 @@ class BulletWorld final : public World {
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
   std::unique_ptr<btBroadphaseInterface> broadphase_;
   StepTrees trees_;  // this step's factorised trees, for the world and the solver
+  StepStartVelocities start_velocities_;  // this physics step's, for the solver's MuJoCo-law rows
   std::unique_ptr<ContactSolver> solver_;
   std::unique_ptr<MultiBodyWorld> world_;
   std::unique_ptr<btOverlapFilterCallback> filter_;  // bullet_filter.cpp's PairFilter
   std::unordered_map<const btCollisionObject*, ContactSoftness> collider_softness_;  // until filter_ holds it
+  std::unordered_map<const btCollisionObject*, double> collider_weight_;  // MuJoCo's body_invweight0, likewise
+  std::unordered_map<const btCollisionShape*, ShapeType> shape_types_;    // each leaf shape's, likewise
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<ArticulationData> articulations_;
   std::vector<BodyData> bodies_;

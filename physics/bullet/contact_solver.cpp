@@ -11,37 +11,74 @@
 
 namespace goalbench::physics::bullet {
 
+void StepStartVelocities::capture(const btMultiBody* body) {
+  if (trees_used_ == static_cast<int>(trees_.size())) trees_.emplace_back();
+  auto& [tree, velocity] = trees_[trees_used_++];
+  tree = body;
+  const btScalar* v = body->getVelocityVector();
+  velocity.assign(v, v + 6 + body->getNumDofs());
+}
+
+const btScalar* StepStartVelocities::of(const btMultiBody* body) const {
+  for (int i = 0; i < trees_used_; ++i)
+    if (trees_[i].first == body) return trees_[i].second.data();
+  return nullptr;
+}
+
+const std::pair<btVector3, btVector3>* StepStartVelocities::of(const btRigidBody* body) const {
+  for (const Body& b : bodies_)
+    if (b.body == body) return &b.velocity;
+  return nullptr;
+}
+
 void ContactSolver::convertContacts(btPersistentManifold** manifolds, int count, const btContactSolverInfo& info) {
   // Bullet's multibody world solves two friction directions in its implicit cone, which is all
   // the backend asks of it; the rows below and the sweeps are that mode's.
   if (!(info.m_solverMode & SOLVER_USE_2_FRICTION_DIRECTIONS) || (info.m_solverMode & SOLVER_DISABLE_IMPLICIT_CONE_FRICTION))
     throw std::logic_error("bullet: the contact solver solves two friction directions in Bullet's implicit cone only");
+  pyramids_.clear();
+  edges_.resize(0);
   for (int i = 0; i < count; ++i) {
     btPersistentManifold* manifold = manifolds[i];
-    if (!btMultiBodyLinkCollider::upcast(manifold->getBody0()) && !btMultiBodyLinkCollider::upcast(manifold->getBody1()))
+    const std::optional<SoftContact> soft =
+        laws_ != nullptr ? laws_->soft(manifold->getBody0(), manifold->getBody1()) : std::nullopt;
+    if (soft)
+      convert_contact(manifold, info, &*soft);
+    else if (!btMultiBodyLinkCollider::upcast(manifold->getBody0()) && !btMultiBodyLinkCollider::upcast(manifold->getBody1()))
       convertContact(manifold, info);
     else
-      convert_link_contact(manifold, info);
+      convert_contact(manifold, info, nullptr);
   }
   convert_constraint_rows(info);
   find_row_sparsity();
 }
 
-// As btMultiBodyConstraintSolver::convertMultiBodyContact.
-void ContactSolver::convert_link_contact(btPersistentManifold* manifold, const btContactSolverInfo& info) {
+// As btMultiBodyConstraintSolver::convertMultiBodyContact, for Bullet's law. MuJoCo's law in a
+// pyramidal world has MuJoCo's edge rows (convert_pyramid); in an elliptic one, rows on the normal
+// and tangent axes as Bullet's, with MuJoCo's regularisers and references (elliptic_rows), and
+// every point's torsional and rolling rows (Bullet gives them to four points).
+void ContactSolver::convert_contact(btPersistentManifold* manifold, const btContactSolverInfo& info,
+                                    const SoftContact* soft) {
   auto* object0 = const_cast<btCollisionObject*>(manifold->getBody0());
   auto* object1 = const_cast<btCollisionObject*>(manifold->getBody1());
-  int spinning_rows_left = 4;  // Bullet gives a manifold's first four points spinning and rolling friction
+  if (soft) leave_out_points(*manifold);
+  int spinning_rows_left = soft ? manifold->getNumContacts() : 4;
   for (int j = 0; j < manifold->getNumContacts(); ++j) {
     btManifoldPoint& cp = manifold->getContactPoint(j);
-    if (cp.getDistance() > manifold->getContactProcessingThreshold()) {
+    if (cp.getDistance() > manifold->getContactProcessingThreshold() || (soft && left_out_[j])) {
       cp.m_appliedImpulse = 0;  // no warm start for a point that comes back
       cp.m_prevRHS = 0;
       continue;
     }
+    if (soft && laws_->pyramidal()) {
+      convert_pyramid(manifold, cp, *soft, info);
+      continue;
+    }
+    SoftRows law;
+    if (soft) law = elliptic_rows(*soft, cp, info.m_timeStep);
     const int normal_index = m_multiBodyNormalContactConstraints.size();
     add_row(m_multiBodyNormalContactConstraints, RowKind::Normal, cp.m_normalWorldOnB, manifold, cp, -1,
-            cp.m_combinedFriction, info)
+            cp.m_combinedFriction, info, soft ? &law.normal : nullptr)
         .m_frictionIndex = m_multiBodyFrictionContactConstraints.size();
     btPlaneSpace1(cp.m_normalWorldOnB, cp.m_lateralFrictionDir1, cp.m_lateralFrictionDir2);
     cp.m_lateralFrictionDir1.normalize();
@@ -49,7 +86,7 @@ void ContactSolver::convert_link_contact(btPersistentManifold* manifold, const b
     if (spinning_rows_left > 0) {
       if (cp.m_combinedSpinningFriction > 0)
         add_row(m_multiBodySpinningFrictionContactConstraints, RowKind::Angular, cp.m_normalWorldOnB, manifold, cp,
-                normal_index, cp.m_combinedSpinningFriction, info);
+                normal_index, cp.m_combinedSpinningFriction, info, soft ? &law.spinning : nullptr);
       if (cp.m_combinedRollingFriction > 0) {
         for (btVector3* direction : {&cp.m_lateralFrictionDir1, &cp.m_lateralFrictionDir2}) {
           applyAnisotropicFriction(object0, *direction, btCollisionObject::CF_ANISOTROPIC_ROLLING_FRICTION);
@@ -57,7 +94,7 @@ void ContactSolver::convert_link_contact(btPersistentManifold* manifold, const b
         }
         for (const btVector3* direction : {&cp.m_lateralFrictionDir1, &cp.m_lateralFrictionDir2})
           add_row(m_multiBodyTorsionalFrictionContactConstraints, RowKind::Angular, *direction, manifold, cp,
-                  normal_index, cp.m_combinedRollingFriction, info);
+                  normal_index, cp.m_combinedRollingFriction, info, soft ? &law.rolling : nullptr);
       }
       --spinning_rows_left;
     }
@@ -70,7 +107,7 @@ void ContactSolver::convert_link_contact(btPersistentManifold* manifold, const b
         applyAnisotropicFriction(object1, direction, btCollisionObject::CF_ANISOTROPIC_FRICTION);
       }
       add_row(m_multiBodyFrictionContactConstraints, RowKind::Friction, direction, manifold, cp, normal_index,
-              cp.m_combinedFriction, info);
+              cp.m_combinedFriction, info, soft ? &law.sliding : nullptr);
     }
     if (!cached && (info.m_solverMode & SOLVER_DISABLE_VELOCITY_DEPENDENT_FRICTION_DIRECTION))
       cp.m_contactPointFlags |= BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
@@ -83,12 +120,26 @@ void ContactSolver::convert_link_contact(btPersistentManifold* manifold, const b
   }
 }
 
+void ContactSolver::leave_out_points(const btPersistentManifold& manifold) {
+  const int count = manifold.getNumContacts();
+  const int kept = laws_->mujoco_points(manifold);
+  for (int j = 0; j < count; ++j) {
+    int deeper = 0;  // points before this one in the order (distance, index)
+    for (int k = 0; k < count; ++k)
+      if (manifold.getContactPoint(k).getDistance() < manifold.getContactPoint(j).getDistance() ||
+          (manifold.getContactPoint(k).getDistance() == manifold.getContactPoint(j).getDistance() && k < j))
+        ++deeper;
+    left_out_[j] = deeper >= kept;
+  }
+}
+
 // As btMultiBodyConstraintSolver's add*Constraint and setup*Constraint, with M^-1 J^T from the
-// factorised inertia.
+// factorised inertia; with `soft`, MuJoCo's law (contact_solver_soft.cpp): the row's final velocity v solves
+// (A + R) f dt = v_start + dt aref - v_free, as MuJoCo's semi-implicit Euler v = v_start + dt a.
 btMultiBodySolverConstraint& ContactSolver::add_row(btMultiBodyConstraintArray& rows, RowKind kind,
                                                      const btVector3& direction, btPersistentManifold* manifold,
                                                      btManifoldPoint& cp, int friction_index, btScalar friction,
-                                                     const btContactSolverInfo& info) {
+                                                     const btContactSolverInfo& info, const SoftRow* soft) {
   const auto* link0 = btMultiBodyLinkCollider::upcast(manifold->getBody0());
   const auto* link1 = btMultiBodyLinkCollider::upcast(manifold->getBody1());
   const btScalar dt = info.m_timeStep;
@@ -120,15 +171,31 @@ btMultiBodySolverConstraint& ContactSolver::add_row(btMultiBodyConstraintArray& 
     }
   }
   if (kind != RowKind::Angular) cfm /= dt;
+  if (soft) cfm = btScalar(soft->regulariser);
 
   btScalar velocity = 0;
-  const btScalar denom = setup_side(row, kind, true, direction, cp, info, velocity) +
-                         setup_side(row, kind, false, direction, cp, info, velocity) + cfm;
+  double start = 0;
+  double* start_velocity = soft ? &start : nullptr;
+  const btScalar denom = setup_side(row, kind, true, direction, cp, info, velocity, start_velocity) +
+                         setup_side(row, kind, false, direction, cp, info, velocity, start_velocity) + cfm;
   row.m_jacDiagABInv = denom > SIMD_EPSILON ? info.m_sor / denom : 0;  // 0 drops a singular row
   row.m_friction = friction;
 
   btScalar velocity_error = -velocity, positional_error = 0;
-  if (kind == RowKind::Normal) {
+  if (soft) {
+    const btScalar distance = cp.getDistance() + info.m_linearSlop;
+    if (kind == RowKind::Normal && distance > 0)
+      velocity_error -= distance / dt;  // MuJoCo has no row yet: only keep the gap from closing past zero
+    else
+      velocity_error += btScalar(start + dt * (-soft->damping * start - soft->stiffness * std::min<btScalar>(0, distance)));
+  }
+  if (soft && kind == RowKind::Normal) {
+    row.m_lowerLimit = 0;
+    row.m_upperLimit = 1e10f;
+  } else if (soft) {
+    row.m_lowerLimit = -friction;
+    row.m_upperLimit = friction;
+  } else if (kind == RowKind::Normal) {
     velocity_error += std::max<btScalar>(0, restitutionCurve(velocity, cp.m_combinedRestitution, info.m_restitutionVelocityThreshold));
     const btScalar distance = cp.getDistance() + info.m_linearSlop;
     if (distance > 0)
@@ -160,7 +227,7 @@ btMultiBodySolverConstraint& ContactSolver::add_row(btMultiBodyConstraintArray& 
 
 btScalar ContactSolver::setup_side(btMultiBodySolverConstraint& row, RowKind kind, bool side_a,
                                    const btVector3& direction, const btManifoldPoint& cp,
-                                   const btContactSolverInfo& info, btScalar& velocity) {
+                                   const btContactSolverInfo& info, btScalar& velocity, double* start) {
   const bool linear = kind != RowKind::Angular;
   const btVector3 n = side_a ? direction : -direction;
   const btVector3& point = side_a ? cp.getPositionWorldOnA() : cp.getPositionWorldOnB();
@@ -203,6 +270,11 @@ btScalar ContactSolver::setup_side(btMultiBodySolverConstraint& row, RowKind kin
       denom += jacobian[i] * delta[i];
       velocity += qdot[i] * jacobian[i];
     }
+    if (start) {
+      const btScalar* qdot0 = start_.of(body);
+      if (qdot0 == nullptr) throw std::logic_error("bullet: a tree's velocities at the step's start were not captured");
+      for (int i = 0; i < ndof; ++i) *start += qdot0[i] * jacobian[i];
+    }
     return denom;
   }
 
@@ -213,6 +285,11 @@ btScalar ContactSolver::setup_side(btMultiBodySolverConstraint& row, RowKind kin
   btVector3& angular = side_a ? row.m_angularComponentA : row.m_angularComponentB;
   angular = rb ? rb->getInvInertiaTensorWorld() * torque_axis * rb->getAngularFactor() : btVector3(0, 0, 0);
   if (!rb) return 0;
+  if (start && rb->getInvMass() > 0) {
+    const auto* v0 = start_.of(rb);
+    if (v0 == nullptr) throw std::logic_error("bullet: a body's velocities at the step's start were not captured");
+    *start += linear ? (v0->first + v0->second.cross(rel_pos)).dot(n) : torque_axis.dot(v0->second);
+  }
   if (linear) {
     // The velocity at the step's end without contacts, as Bullet takes it for these rows.
     const btScalar dt = info.m_timeStep;

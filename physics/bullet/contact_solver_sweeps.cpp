@@ -18,6 +18,7 @@ btMultiBodyConstraintArray& ContactSolver::rows(RowArray which) {
     case FrictionContact: return m_multiBodyFrictionContactConstraints;
     case TorsionalFriction: return m_multiBodyTorsionalFrictionContactConstraints;
     case SpinningFriction: return m_multiBodySpinningFrictionContactConstraints;
+    case PyramidEdges: return edges_;
     case kRowArrays: break;
   }
   return m_multiBodyNonContactConstraints;
@@ -176,6 +177,8 @@ btScalar ContactSolver::solveSingleIteration(int iteration, btCollisionObject** 
   auto accumulate = [&residual](btScalar r) { residual = btMax(residual, r * r); };
   for (int j = 0; j < m_multiBodyNormalContactConstraints.size(); ++j)
     accumulate(resolve_row(m_multiBodyNormalContactConstraints[j], sparsity_[NormalContact][j]));
+  // MuJoCo's pyramid edges, each a force >= 0 (as MuJoCo's PGS solves them).
+  for (int j = 0; j < edges_.size(); ++j) accumulate(resolve_row(edges_[j], sparsity_[PyramidEdges][j]));
 
   // The limits of a friction row follow its contact's normal impulse.
   auto normal_impulse = [this](const btMultiBodySolverConstraint& row) -> btScalar {
@@ -232,6 +235,7 @@ btScalar ContactSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bodies
         handed_over_.push_back(body);
       }
   }
+  write_back_pyramids();
   return btMultiBodyConstraintSolver::solveGroupCacheFriendlyFinish(bodies, num_bodies, info);
 }
 

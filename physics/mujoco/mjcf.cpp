@@ -91,7 +91,7 @@ class Writer {
 
 std::string softness_attrs(const ContactSoftness& c) {
   return attr("solref", nums({c.time_constant, c.damping_ratio})) +
-         attr("solimp", nums({c.impedance_min, c.impedance_max, c.width}));
+         attr("solimp", nums({c.impedance_min, c.impedance_max, c.width, c.midpoint, c.power}));
 }
 
 std::string Writer::inertial(const Inertial& in) const {

@@ -59,7 +59,8 @@ int Scene::articulation_index(const std::string& name) const {
 
 ContactSoftness mix(const ContactSoftness& a, const ContactSoftness& b) {
   return {(a.time_constant + b.time_constant) / 2, (a.damping_ratio + b.damping_ratio) / 2,
-          (a.impedance_min + b.impedance_min) / 2, (a.impedance_max + b.impedance_max) / 2, (a.width + b.width) / 2};
+          (a.impedance_min + b.impedance_min) / 2, (a.impedance_max + b.impedance_max) / 2, (a.width + b.width) / 2,
+          (a.midpoint + b.midpoint) / 2, (a.power + b.power) / 2};
 }
 
 namespace {
@@ -84,6 +85,8 @@ void validate_shapes(const std::vector<Shape>& shapes, const std::string& owner,
     if (!(c.impedance_min > 0 && c.impedance_min < 1) || !(c.impedance_max > 0 && c.impedance_max < 1))
       fail(where, "contact softness: impedances must lie in (0, 1)");
     if (!(c.width >= 0 && std::isfinite(c.width))) fail(where, "contact softness: width must be >= 0");
+    if (!(c.midpoint > 0 && c.midpoint < 1) || !(c.power >= 1 && std::isfinite(c.power)))
+      fail(where, "contact softness: midpoint must lie in (0, 1) and power be >= 1");
     if (s.type == ShapeType::Mesh && (!s.mesh || s.mesh->vertices.empty()))
       fail(where, "mesh has no vertices");
     if (s.type == ShapeType::Plane && !allow_plane)

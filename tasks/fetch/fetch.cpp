@@ -119,6 +119,10 @@ physics::Scene FetchEnv::build_scene() const {
   // With the arm's armature on its joints' own diagonal (as MuJoCo has it), 10 leave the reset's
   // gripper 1 cm from the reference's; 20 converge (docs/results.md, "The hand's armature").
   scene.solver_iterations = 20;
+  // Bullet's own contact rows, their CFM calibrated on this gripper pressed into the table (it
+  // settles within 5 mm of the reference's: FetchParity). MuJoCo's law needs ~500 of Bullet's
+  // iterations to settle it so (2 cm off at these 20; docs/backends.md, "Contacts").
+  scene.contact_law = physics::ContactLaw::Bullet;
 
   physics::Articulation robot = fetch_robot();
   robot.name = "robot0";

@@ -256,7 +256,9 @@ physics::Scene PandaEnv::build_scene() const {
     }
   }
 
-  // pybullet's contacts are hard: every shape as stiff as MuJoCo lets a contact be.
+  // pybullet's contacts are hard: Bullet's own rows, and every shape as stiff as MuJoCo lets a
+  // contact be (what the MuJoCo backend steps).
+  scene.contact_law = physics::ContactLaw::Bullet;
   const physics::ContactSoftness hard{0.02, 1.0, 0.99, 0.99, 0.001};
   for (physics::Articulation& a : scene.articulations)
     for (physics::Link& link : a.links)

@@ -32,7 +32,7 @@ class Scene {
     if (solver == Solver::Bullets) {
       solver_ = std::make_unique<btMultiBodyConstraintSolver>();
     } else {
-      solver_ = std::make_unique<ContactSolver>(trees_);
+      solver_ = std::make_unique<ContactSolver>(trees_, start_);  // no contact laws: Bullet's rows
     }
     if (solver == Solver::OursOnFactorisedTrees)
       world_ = std::make_unique<MultiBodyWorld>(&dispatcher_, &broadphase_, solver_.get(), &configuration_, trees_);
@@ -124,6 +124,7 @@ class Scene {
   btCollisionDispatcher dispatcher_{&configuration_};
   btDbvtBroadphase broadphase_;
   StepTrees trees_;
+  StepStartVelocities start_;
   std::unique_ptr<btMultiBodyConstraintSolver> solver_;
   std::unique_ptr<btMultiBodyDynamicsWorld> world_;
   btBoxShape floor_{btVector3(5, 5, 0.5)};

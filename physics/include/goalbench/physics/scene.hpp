@@ -34,7 +34,8 @@ struct Pose {
 
 // How soft a shape's contacts are, in MuJoCo's terms (its defaults here): solref = (time_constant,
 // damping_ratio), how fast a penetration is pulled back; solimp = (impedance_min, impedance_max,
-// width), the impedance d rising from min at no penetration to max at `width` metres. Contacts are
+// width, midpoint, power), the impedance d rising from min at no penetration to max at `width`
+// metres along two power-`power` arcs that meet at `midpoint` of the width. Contacts are
 // regularised by (1 - d) / d: a pressed body sinks ~ g tc^2 (1 - d) / d and creeps where pulled.
 struct ContactSoftness {
   double time_constant = 0.02;
@@ -42,6 +43,8 @@ struct ContactSoftness {
   double impedance_min = 0.9;
   double impedance_max = 0.95;
   double width = 0.001;
+  double midpoint = 0.5;
+  double power = 2.0;
   bool operator==(const ContactSoftness&) const = default;
 };
 
@@ -243,11 +246,19 @@ struct Marker {
 // every direction (Bullet's own cone, and pybullet's).
 enum class FrictionCone { Pyramidal, Elliptic };
 
+// How the Bullet backend makes contacts yield. MuJoCo: MuJoCo's soft constraints (its
+// mj_makeImpedance), each contact regularised by (1 - d) / d of its bodies' inverse weights at the
+// model's zero pose and pulled back by its shapes' ContactSoftness, as the Gymnasium-Robotics models
+// are stepped. Bullet: Bullet's own rows, as pybullet steps panda-gym's scenes (Baumgarte feedback;
+// the softness sets only a small constant CFM). The MuJoCo backend has MuJoCo's law either way.
+enum class ContactLaw { MuJoCo, Bullet };
+
 struct Scene {
   double timestep = 0.002;
   Vec3 gravity = Vec3(0, 0, -9.81);
   int solver_iterations = 50;
   FrictionCone friction_cone = FrictionCone::Pyramidal;
+  ContactLaw contact_law = ContactLaw::MuJoCo;
   std::vector<Articulation> articulations;
   std::vector<Body> bodies;
   std::vector<PositionServo> servos;
