@@ -240,30 +240,9 @@ btScalar ContactSolver::setup_side(btMultiBodySolverConstraint& row, RowKind kin
     const btVector3 origin = link < 0 ? body->getBasePos() : body->getLink(link).m_cachedWorldTransform.getOrigin();
     torque_axis = linear ? (point - origin).cross(n) : n;
     const int ndof = body->getNumDofs() + 6;
-    int& velocity_index = side_a ? row.m_deltaVelAindex : row.m_deltaVelBindex;
-    velocity_index = body->getCompanionId();
-    if (velocity_index < 0) {
-      velocity_index = m_data.m_deltaVelocities.size();
-      body->setCompanionId(velocity_index);
-      m_data.m_deltaVelocities.resize(velocity_index + ndof);
-    }
-    int& jacobian_index = side_a ? row.m_jacAindex : row.m_jacBindex;
-    jacobian_index = m_data.m_jacobians.size();
-    m_data.m_jacobians.resize(jacobian_index + ndof);
-    m_data.m_deltaVelocitiesUnitImpulse.resize(jacobian_index + ndof);
-    btScalar* jacobian = &m_data.m_jacobians[jacobian_index];
     const btVector3 zero(0, 0, 0);
-    const btVector3& angular = linear ? zero : n;
-    const btVector3& linear_normal = linear ? n : zero;
-    btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
-    if (const TreeDynamics* tree = tree_of(body)) {
-      tree->jacobian(link, point, angular, linear_normal, jacobian);
-      tree->solve(jacobian, delta);
-    } else {  // a tree Bullet's own passes serve this step
-      body->fillConstraintJacobianMultiDof(link, point, angular, linear_normal, jacobian, m_data.scratch_r,
-                                           m_data.scratch_v, m_data.scratch_m);
-      body->calcAccelerationDeltasMultiDof(jacobian, delta, m_data.scratch_r, m_data.scratch_v);
-    }
+    const btScalar* jacobian = fill_tree_side(row, side_a, body, link, point, linear ? zero : n, linear ? n : zero);
+    const btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[side_a ? row.m_jacAindex : row.m_jacBindex];
     btScalar denom = 0;
     const btScalar* qdot = body->getVelocityVector();
     for (int i = 0; i < ndof; ++i) {
@@ -300,6 +279,33 @@ btScalar ContactSolver::setup_side(btMultiBodySolverConstraint& row, RowKind kin
     velocity += torque_axis.dot(solver_body.m_angularVelocity);
   }
   return (linear ? rb->getInvMass() : 0) + angular.dot(torque_axis);
+}
+
+btScalar* ContactSolver::fill_tree_side(btMultiBodySolverConstraint& row, bool side_a, btMultiBody* body, int link,
+                                        const btVector3& point, const btVector3& angular, const btVector3& linear) {
+  const int ndof = body->getNumDofs() + 6;
+  int& velocity_index = side_a ? row.m_deltaVelAindex : row.m_deltaVelBindex;
+  velocity_index = body->getCompanionId();
+  if (velocity_index < 0) {
+    velocity_index = m_data.m_deltaVelocities.size();
+    body->setCompanionId(velocity_index);
+    m_data.m_deltaVelocities.resize(velocity_index + ndof);
+  }
+  int& jacobian_index = side_a ? row.m_jacAindex : row.m_jacBindex;
+  jacobian_index = m_data.m_jacobians.size();
+  m_data.m_jacobians.resize(jacobian_index + ndof);
+  m_data.m_deltaVelocitiesUnitImpulse.resize(jacobian_index + ndof);
+  btScalar* jacobian = &m_data.m_jacobians[jacobian_index];
+  btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
+  if (const TreeDynamics* tree = tree_of(body)) {
+    tree->jacobian(link, point, angular, linear, jacobian);
+    tree->solve(jacobian, delta);
+  } else {  // a tree Bullet's own passes serve this step
+    body->fillConstraintJacobianMultiDof(link, point, angular, linear, jacobian, m_data.scratch_r, m_data.scratch_v,
+                                         m_data.scratch_m);
+    body->calcAccelerationDeltasMultiDof(jacobian, delta, m_data.scratch_r, m_data.scratch_v);
+  }
+  return jacobian;
 }
 
 void ContactSolver::apply_to_tree(const btMultiBodySolverConstraint& row, bool side_a, btScalar impulse) {

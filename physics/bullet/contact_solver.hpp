@@ -130,6 +130,11 @@ class ContactSolver final : public btMultiBodyConstraintSolver {
   btScalar setup_side(btMultiBodySolverConstraint& row, RowKind kind, bool side_a, const btVector3& direction,
                       const btManifoldPoint& point, const btContactSolverInfo& info, btScalar& velocity,
                       double* start);
+  // One tree side of a row: its slots in the solver's buffers, its Jacobian (angular . omega +
+  // linear . v(point) of `link`) and M^-1 J^T, from this step's factorised tree or Bullet's passes.
+  // Returns the Jacobian; M^-1 J^T is at the same offset of m_deltaVelocitiesUnitImpulse.
+  btScalar* fill_tree_side(btMultiBodySolverConstraint& row, bool side_a, btMultiBody* body, int link,
+                           const btVector3& point, const btVector3& angular, const btVector3& linear);
   // Applies `impulse` along the row to one side's tree (to the solver's velocity changes, which
   // reach the tree when the solve finishes).
   void apply_to_tree(const btMultiBodySolverConstraint& row, bool side_a, btScalar impulse);

@@ -181,27 +181,8 @@ btScalar ContactSolver::setup_edge_side(btMultiBodySolverConstraint& row, bool s
     const btVector3 origin = link < 0 ? body->getBasePos() : body->getLink(link).m_cachedWorldTransform.getOrigin();
     torque_axis = (point - origin).cross(linear) + angular;
     const int ndof = body->getNumDofs() + 6;
-    int& velocity_index = side_a ? row.m_deltaVelAindex : row.m_deltaVelBindex;
-    velocity_index = body->getCompanionId();
-    if (velocity_index < 0) {
-      velocity_index = m_data.m_deltaVelocities.size();
-      body->setCompanionId(velocity_index);
-      m_data.m_deltaVelocities.resize(velocity_index + ndof);
-    }
-    int& jacobian_index = side_a ? row.m_jacAindex : row.m_jacBindex;
-    jacobian_index = m_data.m_jacobians.size();
-    m_data.m_jacobians.resize(jacobian_index + ndof);
-    m_data.m_deltaVelocitiesUnitImpulse.resize(jacobian_index + ndof);
-    btScalar* jacobian = &m_data.m_jacobians[jacobian_index];
-    btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
-    if (const TreeDynamics* tree = tree_of(body)) {
-      tree->jacobian(link, point, angular, linear, jacobian);
-      tree->solve(jacobian, delta);
-    } else {
-      body->fillConstraintJacobianMultiDof(link, point, angular, linear, jacobian, m_data.scratch_r, m_data.scratch_v,
-                                           m_data.scratch_m);
-      body->calcAccelerationDeltasMultiDof(jacobian, delta, m_data.scratch_r, m_data.scratch_v);
-    }
+    const btScalar* jacobian = fill_tree_side(row, side_a, body, link, point, angular, linear);
+    const btScalar* delta = &m_data.m_deltaVelocitiesUnitImpulse[side_a ? row.m_jacAindex : row.m_jacBindex];
     const btScalar* qdot = body->getVelocityVector();
     const btScalar* qdot0 = start_.of(body);
     if (qdot0 == nullptr) throw std::logic_error("bullet: a tree's velocities at the step's start were not captured");
