@@ -133,16 +133,11 @@ void ContactSolver::leave_out_points(const btPersistentManifold& manifold) {
   }
 }
 
-// As btMultiBodyConstraintSolver's add*Constraint and setup*Constraint, with M^-1 J^T from the
-// factorised inertia; with `soft`, MuJoCo's law (contact_solver_soft.cpp): the row's final velocity v solves
-// (A + R) f dt = v_start + dt aref - v_free, as MuJoCo's semi-implicit Euler v = v_start + dt a.
-btMultiBodySolverConstraint& ContactSolver::add_row(btMultiBodyConstraintArray& rows, RowKind kind,
-                                                     const btVector3& direction, btPersistentManifold* manifold,
-                                                     btManifoldPoint& cp, int friction_index, btScalar friction,
-                                                     const btContactSolverInfo& info, const SoftRow* soft) {
+btMultiBodySolverConstraint& ContactSolver::start_contact_row(btMultiBodyConstraintArray& rows,
+                                                               btPersistentManifold* manifold, btManifoldPoint& cp,
+                                                               int friction_index, btScalar dt) {
   const auto* link0 = btMultiBodyLinkCollider::upcast(manifold->getBody0());
   const auto* link1 = btMultiBodyLinkCollider::upcast(manifold->getBody1());
-  const btScalar dt = info.m_timeStep;
   btMultiBodySolverConstraint& row = rows.expandNonInitializing();
   row.m_orgConstraint = nullptr;
   row.m_orgDofIndex = -1;
@@ -154,6 +149,18 @@ btMultiBodySolverConstraint& ContactSolver::add_row(btMultiBodyConstraintArray& 
   row.m_solverBodyIdA = link0 ? -1 : getOrInitSolverBody(*const_cast<btCollisionObject*>(manifold->getBody0()), dt);
   row.m_solverBodyIdB = link1 ? -1 : getOrInitSolverBody(*const_cast<btCollisionObject*>(manifold->getBody1()), dt);
   row.m_originalContactPoint = &cp;
+  return row;
+}
+
+// As btMultiBodyConstraintSolver's add*Constraint and setup*Constraint, with M^-1 J^T from the
+// factorised inertia; with `soft`, MuJoCo's law (contact_solver_soft.cpp): the row's final velocity v solves
+// (A + R) f dt = v_start + dt aref - v_free, as MuJoCo's semi-implicit Euler v = v_start + dt a.
+btMultiBodySolverConstraint& ContactSolver::add_row(btMultiBodyConstraintArray& rows, RowKind kind,
+                                                     const btVector3& direction, btPersistentManifold* manifold,
+                                                     btManifoldPoint& cp, int friction_index, btScalar friction,
+                                                     const btContactSolverInfo& info, const SoftRow* soft) {
+  const btScalar dt = info.m_timeStep;
+  btMultiBodySolverConstraint& row = start_contact_row(rows, manifold, cp, friction_index, dt);
 
   // Softness: cfm = 1 / (dt kp + kd), erp = dt kp / (dt kp + kd), per row kind as Bullet has it.
   btScalar cfm = info.m_globalCfm, erp = info.m_erp2;

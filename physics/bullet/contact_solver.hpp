@@ -130,6 +130,9 @@ class ContactSolver final : public btMultiBodyConstraintSolver {
   btScalar setup_side(btMultiBodySolverConstraint& row, RowKind kind, bool side_a, const btVector3& direction,
                       const btManifoldPoint& point, const btContactSolverInfo& info, btScalar& velocity,
                       double* start);
+  // A new row of `rows` for a contact point: its bodies, links and solver bodies, its point.
+  btMultiBodySolverConstraint& start_contact_row(btMultiBodyConstraintArray& rows, btPersistentManifold* manifold,
+                                                 btManifoldPoint& cp, int friction_index, btScalar dt);
   // One tree side of a row: its slots in the solver's buffers, its Jacobian (angular . omega +
   // linear . v(point) of `link`) and M^-1 J^T, from this step's factorised tree or Bullet's passes.
   // Returns the Jacobian; M^-1 J^T is at the same offset of m_deltaVelocitiesUnitImpulse.

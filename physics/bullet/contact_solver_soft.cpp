@@ -9,7 +9,6 @@
 #include "contact_solver.hpp"
 
 #include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
-#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
 #include <algorithm>
 #include <cmath>
@@ -131,20 +130,8 @@ btMultiBodySolverConstraint& ContactSolver::add_edge(const btVector3& linear, co
                                                       btPersistentManifold* manifold, btManifoldPoint& cp,
                                                       double regulariser, const SoftRow& law,
                                                       const btContactSolverInfo& info) {
-  const auto* link0 = btMultiBodyLinkCollider::upcast(manifold->getBody0());
-  const auto* link1 = btMultiBodyLinkCollider::upcast(manifold->getBody1());
   const btScalar dt = info.m_timeStep;
-  btMultiBodySolverConstraint& row = edges_.expandNonInitializing();
-  row.m_orgConstraint = nullptr;
-  row.m_orgDofIndex = -1;
-  row.m_frictionIndex = -1;
-  row.m_multiBodyA = link0 ? link0->m_multiBody : nullptr;
-  row.m_multiBodyB = link1 ? link1->m_multiBody : nullptr;
-  row.m_linkA = link0 ? link0->m_link : -1;
-  row.m_linkB = link1 ? link1->m_link : -1;
-  row.m_solverBodyIdA = link0 ? -1 : getOrInitSolverBody(*const_cast<btCollisionObject*>(manifold->getBody0()), dt);
-  row.m_solverBodyIdB = link1 ? -1 : getOrInitSolverBody(*const_cast<btCollisionObject*>(manifold->getBody1()), dt);
-  row.m_originalContactPoint = &cp;
+  btMultiBodySolverConstraint& row = start_contact_row(edges_, manifold, cp, -1, dt);
 
   btScalar velocity = 0;
   double start = 0;
