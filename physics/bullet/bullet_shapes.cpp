@@ -84,7 +84,19 @@ btCollisionShape* BulletWorld::make_shape(const Shape& s, const std::string& own
     }
   }
   if (!shape) throw std::invalid_argument("bullet: " + owner + ": unsupported shape");
-  shape->setMargin(kMargin);
+  // A box with a margin keeps its size but rounds its edges and corners by it (its core shrinks
+  // by the margin, which GJK adds back around it): 0.41 mm too far at an edge, 0.73 at a corner,
+  // and the hand's block rests on the fingers by its edges. MuJoCo's box is sharp and under its
+  // law a depth is a force, so there boxes have no margin (Physics.ContactDepthIsTheShapesTrue-
+  // Overlap); box-box pairs take Bullet's box-box detector, sharp either way. Fetch and Panda,
+  // calibrated on Bullet's law, keep the margin; so does the float build, whose GJK misses a
+  // capsule's cap tilted onto a sharp box's face (no contact within 3 mm of overlap).
+#ifdef BT_USE_DOUBLE_PRECISION
+  const bool sharp = s.type == ShapeType::Box && scene_.contact_law == ContactLaw::MuJoCo;
+#else
+  const bool sharp = false;
+#endif
+  shape->setMargin(sharp ? 0.0 : kMargin);
   shape_types_[shape.get()] = s.type;
   shapes_.push_back(std::move(shape));
   return shapes_.back().get();

@@ -372,11 +372,10 @@ INSTANTIATE_TEST_SUITE_P(Methods, CurriculumResume, ::testing::Values("vds-r", "
 // build's; its default -march=native build: goalbench train --task FetchReach-v1 --steps 200 --seed 4
 // --batch-size 32 --eval-every 100 --eval-episodes 2 --hidden 16 16 --buffer 1000 --method vdiff-r
 // --resample-every 10 --candidates 50 --fit-rate 2 --alp-after 2; F = 2 synced the lag in the last
-// cycle). It resumes with those critics handed to VDIFF and continues as a run of this build does:
-// to the bit where this build's arithmetic is the writer's (its -march=native build on this
-// machine's CPU), to float rounding elsewhere (the portable build: docs/backends.md, "Across
-// machines"), where the runs' goal columns agree to ~1e-6 relative and a lag not handed over would
-// leave VDIFF's scores far off.
+// cycle). It resumes with those critics handed to VDIFF and continues as a run of this build does,
+// to float rounding: the runs' goal columns agree to ~1e-6 relative, where a lag not handed over
+// would leave VDIFF's scores far off. (Not to the bit even in the writer's -march=native build: its
+// fused multiply-adds follow the compiler's inlining, which any change to a file can move.)
 TEST(CurriculumResume, AVersion2CheckpointHandsTheAgentsLaggedCriticsToVdiff) {
   const std::string old = fresh_dir("v2"), fresh = fresh_dir("v2_fresh");
   fs::copy(fs::path(GOALBENCH_TEST_DATA_DIR) / "vdiff-r-v2", old, fs::copy_options::recursive);
@@ -385,10 +384,6 @@ TEST(CurriculumResume, AVersion2CheckpointHandsTheAgentsLaggedCriticsToVdiff) {
   o.steps = 300;
   learner::Trainer(o, fresh, selector_factory()).run();
   learner::Trainer::resume(old, 300, selector_factory())->run();
-  auto read = [](const fs::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  };
   // The goal columns (goal_score, switch_fraction, candidate_score), which read the lag.
   auto goal_columns = [](const fs::path& metrics) {
     std::ifstream in(metrics);
@@ -407,11 +402,6 @@ TEST(CurriculumResume, AVersion2CheckpointHandsTheAgentsLaggedCriticsToVdiff) {
   const auto fresh_rows = goal_columns(fs::path(fresh) / "metrics.csv");
   ASSERT_EQ(rows.size(), 4u);
   ASSERT_EQ(fresh_rows.size(), 4u);
-  if (fresh_rows[2] == rows[2]) {  // the first 200 steps reproduced: the writer's arithmetic
-    EXPECT_EQ(read(fs::path(fresh) / "policy.bin"), read(fs::path(old) / "policy.bin"));
-    EXPECT_EQ(fresh_rows, rows);
-    return;
-  }
   for (std::size_t r = 1; r < rows.size(); ++r) {
     std::stringstream a(rows[r]), b(fresh_rows[r]);
     std::string x, y;

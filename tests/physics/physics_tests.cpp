@@ -157,6 +157,71 @@ TEST_P(Physics, ContactsAreReportedRightAfterARestore) {
   EXPECT_EQ(world->save().values, other->save().values);
 }
 
+// Under MuJoCo's law a contact's depth is a force (K d r), so a backend must report the shapes'
+// true overlap, as MuJoCo's analytic colliders do. A finger's phalanx (a capsule, r 1 cm) and a
+// sphere against a block (half 2.5 cm): on its top face, lying flat and tilted so that one end's cap
+// is lowest; across an edge, at 45 degrees to both faces; and a sphere at a corner; at overlaps of
+// 1, 0.3 and 0.05 mm, which elementary geometry gives. (Bullet's box with a margin is rounded at
+// its edges and corners by it: 0.41 and 0.73 mm off there, as bullet-f32 keeps it.)
+TEST_P(Physics, ContactDepthIsTheShapesTrueOverlap) {
+  const double half = 0.025, r = 0.01, half_length = 0.02;
+  enum class Where { Face, FaceTilted, Edge, Corner };
+  for (const double gap : {-0.001, -0.0003, -0.00005})
+    for (const Where where : {Where::Face, Where::FaceTilted, Where::Edge, Where::Corner})
+      for (const bool capsule : {true, false}) {
+        if (where == Where::Corner && capsule) continue;
+        if (where == Where::FaceTilted && !capsule) continue;
+        Scene s;
+        s.gravity = Vec3::Zero();
+        Body block = free_box("block", Vec3::Zero(), half);
+        block.inertial = solid_box(0.18, Vec3::Constant(half));
+        s.bodies.push_back(block);
+        Body finger;
+        finger.name = "finger";
+        finger.is_static = true;
+        Shape shape;
+        shape.type = capsule ? ShapeType::Capsule : ShapeType::Sphere;
+        shape.size = Vec3(r, capsule ? half_length : 0.0, 0);
+        finger.collision.push_back(shape);
+        // The nearest sphere centre of the finger (a cap's, or the sphere's), r + gap from the
+        // nearest point of the block, and the capsule's axis through it.
+        Vec3 centre;
+        Quat axis = Quat::Identity();  // the capsule's z
+        switch (where) {
+          case Where::Face:  // axis along x over the top face
+            centre = Vec3(-half_length, 0, half + r + gap);
+            axis = Quat(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY()));
+            break;
+          case Where::FaceTilted:  // axis from x towards +z by 0.3 rad: the -x cap lowest
+            centre = Vec3(0, 0, half + r + gap);
+            axis = Quat(Eigen::AngleAxisd(M_PI / 2 - 0.3, Vec3::UnitY()));
+            break;
+          case Where::Edge:  // over the edge x = z = half, axis along y
+            centre = Vec3(half, 0, half) + (r + gap) * Vec3(1, 0, 1).normalized();
+            axis = Quat(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitX()));
+            break;
+          case Where::Corner:
+            centre = Vec3::Constant(half) + (r + gap) * Vec3::Ones().normalized();
+            break;
+        }
+        finger.pose = Pose{capsule && where != Where::Edge ? centre + axis * Vec3(0, 0, half_length) : centre, axis};
+        s.bodies.push_back(finger);
+        auto world = make_world(s, GetParam());
+        world->set_body_state(0, Pose{Vec3::Zero(), Quat::Identity()});
+        double deepest = 1;
+        for (const Contact& c : world->contacts()) deepest = std::min(deepest, c.distance);
+        // bullet-f32 keeps Bullet's margin of 1 mm on boxes (physics/bullet/bullet_shapes.cpp):
+        // its edges and corners are that much rounded, which it must be exactly where they overlap.
+        const double rounded = GetParam() != "bullet-f32" ? 0.0
+                               : where == Where::Edge ? (std::sqrt(2.0) - 1) * 0.001
+                               : where == Where::Corner ? (std::sqrt(3.0) - 1) * 0.001 : 0.0;
+        if (gap + rounded >= 0) continue;  // no overlap left on the rounded box
+        EXPECT_NEAR(deepest, gap + rounded, 1e-5) << (capsule ? "capsule" : "sphere") << " at the block's "
+                                        << (where == Where::Face ? "face" : where == Where::FaceTilted ? "face, tilted" : where == Where::Edge ? "edge" : "corner")
+                                        << ", overlap " << -gap;
+      }
+}
+
 TEST_P(Physics, FallsFreelyUnderGravity) {
   Scene s;
   s.bodies.push_back(falling_box(Vec3(0, 0, 10)));
