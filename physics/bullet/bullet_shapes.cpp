@@ -87,8 +87,9 @@ btCollisionShape* BulletWorld::make_shape(const Shape& s, const std::string& own
   // A box with a margin keeps its size but rounds its edges and corners by it (its core shrinks
   // by the margin, which GJK adds back around it): 0.41 mm too far at an edge, 0.73 at a corner,
   // and the hand's block rests on the fingers by its edges. MuJoCo's box is sharp and under its
-  // law a depth is a force, so there boxes have no margin (Physics.ContactDepthIsTheShapesTrue-
-  // Overlap); box-box pairs take Bullet's box-box detector, sharp either way. Fetch and Panda,
+  // law a depth is a force, so there boxes have no margin (tested by
+  // Physics.ContactDepthIsTheShapesTrueOverlap); box-box pairs take Bullet's box-box detector,
+  // sharp either way. Fetch and Panda,
   // calibrated on Bullet's law, keep the margin; so does the float build, whose GJK misses a
   // capsule's cap tilted onto a sharp box's face (no contact within 3 mm of overlap).
 #ifdef BT_USE_DOUBLE_PRECISION
