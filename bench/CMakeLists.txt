@@ -26,6 +26,13 @@ add_executable(goalbench_hand_transplant hand_transplant.cpp)
 target_include_directories(goalbench_hand_transplant PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(goalbench_hand_transplant PRIVATE goalbench_tasks)
 
+# libmujoco's contact depth against the true overlap, per shape pair: its box-box collider reports
+# half of it (docs/backends.md, "Box on box").
+add_executable(goalbench_mujoco_box_depth mujoco_box_depth.cpp)
+target_include_directories(goalbench_mujoco_box_depth SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
+target_link_libraries(goalbench_mujoco_box_depth PRIVATE ${MUJOCO_LIBRARY})
+target_compile_features(goalbench_mujoco_box_depth PRIVATE cxx_std_20)
+
 # ---- Microbenchmarks (Google Benchmark, GOALBENCH_BENCH) ------------------------------------
 # Reserved for the lead; add the benchmark targets below this line.
 if(GOALBENCH_BENCH)
