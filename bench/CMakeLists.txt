@@ -26,6 +26,10 @@ add_executable(goalbench_hand_transplant hand_transplant.cpp)
 target_include_directories(goalbench_hand_transplant PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(goalbench_hand_transplant PRIVATE goalbench_tasks)
 
+# The Fetch gripper's tilt from down under random actions, per backend and on the reference model.
+add_executable(goalbench_fetch_gripper_tilt fetch_gripper_tilt.cpp)
+target_link_libraries(goalbench_fetch_gripper_tilt PRIVATE goalbench_tasks goalbench_reference)
+
 # libmujoco's contact depth against the true overlap, per shape pair: its box-box collider reports
 # half of it (docs/backends.md, "Box on box").
 add_executable(goalbench_mujoco_box_depth mujoco_box_depth.cpp)

@@ -256,10 +256,17 @@ Vector FetchEnv::sample_goal(Rng& rng) const {
 void FetchEnv::apply_action(const Vector& action) {
   // The reference's mocap step: the target starts at the gripper's pose, moves by the action, and
   // its orientation is the gripper's plus (1, 0, 1, 0), normalised.
+  // The sum is of quaternions, not rotations: it pulls the target part of the way towards down
+  // only from the hemisphere MuJoCo's xquat of the gripper lies in (w > 0.7 under random actions),
+  // and from the other (Bullet gives the same rotation as its negative) it overshoots down by 2.4
+  // times the tilt. So the gripper's quaternion is taken on down's side, as MuJoCo has it.
   const Pose gripper = world().frame_pose(FrameRef::of_link(robot_, gripper_link_));
+  const Quat::Coefficients current = gripper.orientation.coeffs().dot(kGripperDown.coeffs()) < 0
+                                         ? Quat::Coefficients(-gripper.orientation.coeffs())
+                                         : gripper.orientation.coeffs();
   Pose target;
   target.position = gripper.position + kActionScale * action.head<3>();
-  target.orientation = Quat(gripper.orientation.coeffs() + kGripperDown.coeffs()).normalized();
+  target.orientation = Quat(current + kGripperDown.coeffs()).normalized();
   world().set_weld_target(0, target);
   if (!config_.block_gripper) {
     // Relative servo targets: each finger's position plus the fourth action.

@@ -8,7 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <random>
 
 namespace goalbench::tasks {
 namespace {
@@ -20,10 +22,11 @@ const std::filesystem::path kReference = reference::reference_dir();
 
 // The scripted experts' rates, seeds 1000..1099. Each bound is the expert's rate on its backend over
 // 500 episodes (seed sets 0, 1000, .., 4000 of 100; docs/results.md, "Expert rates over seed sets",
-// measured on the physics of 7b899b3, the armature on the joint's own diagonal) less three binomial
-// standard deviations at 100 episodes, rounded down, so that it holds on other seed sets too: Reach
-// 1.00; PickAndPlace 0.998 on all three (0.98); Push 0.872 on Bullet, 0.916 on MuJoCo, 0.874 in
-// single precision (issue 2 asked 0.90, which most seed sets miss); Slide 0.442, 0.312, 0.206. The
+// measured on the physics of 7b899b3, the armature on the joint's own diagonal, and on Bullet with
+// the weld's target from down's side of the gripper's quaternion) less three binomial standard
+// deviations at 100 episodes, rounded down, so that it holds on other seed sets too: Reach 1.00;
+// PickAndPlace 1.000 on Bullet and in single precision, 0.998 on MuJoCo (0.98); Push 0.936 on
+// Bullet, 0.916 on MuJoCo, 0.942 in single precision; Slide 0.440, 0.312, 0.212. The
 // Slide expert measures its kick and tops it up, so MuJoCo's softer kick (~80% of Bullet's speed)
 // costs little. Single precision (bullet-f32) scatters the kicks: the spread of the stopping
 // distance along the aim is ~4x double's (docs/results.md).
@@ -36,12 +39,12 @@ class FetchExperts : public ::testing::TestWithParam<std::string> {
 
 TEST_P(FetchExperts, ReachSucceeds) { EXPECT_GE(expert_success_rate("FetchReach-v1", 100, GetParam()), 0.99); }
 TEST_P(FetchExperts, PushSucceeds) {
-  EXPECT_GE(expert_success_rate("FetchPush-v1", 100, GetParam()), required(0.77, 0.83, 0.77));
+  EXPECT_GE(expert_success_rate("FetchPush-v1", 100, GetParam()), required(0.86, 0.83, 0.87));
 }
 TEST_P(FetchExperts, PickAndPlaceSucceeds) {
   EXPECT_GE(expert_success_rate("FetchPickAndPlace-v1", 100, GetParam()), 0.98);
 }
-// Slide over 500 episodes: 0.442 on Bullet, 0.312 on MuJoCo (softer kicks), 0.206 in single precision.
+// Slide over 500 episodes: 0.440 on Bullet, 0.312 on MuJoCo (softer kicks), 0.212 in single precision.
 TEST_P(FetchExperts, SlideSucceeds) {
   EXPECT_GE(expert_success_rate("FetchSlide-v1", 100, GetParam()), required(0.29, 0.17, 0.08));
 }
@@ -173,6 +176,49 @@ TEST(Fetch, PickAndPlaceFingersOpenAndClose) {
   close << 0, 0, 0, -1;
   for (int i = 0; i < 10; ++i) o = env->step(close).observation;
   EXPECT_LT(o.observation[9], 3e-3);
+}
+
+// Gymnasium-Robotics' mocap_set_action makes the target orientation the gripper's quaternion plus
+// (1, 0, 1, 0), normalised: a sum of quaternions, which depends on the quaternion's sign. MuJoCo's
+// xquat of the gripper lies on down's side (w > 0.7 under random actions, on the reference model
+// too), and from there the target is the gripper's tilt from down shrunk to
+// 2 atan(sin(a/2) / (cos(a/2) + sqrt 2)) ~ a / 2.4, on the tilt's side: each step pulls the gripper
+// part of the way back. Taken from the other side (Bullet gives the same rotation as its negative)
+// the sum puts the target past down by ~2.4 times the tilt. On every backend, at every step of two
+// random-action episodes: the target the step's weld got from the gripper's pose at its start.
+TEST(Fetch, TheWeldTargetPullsTheGripperPartOfTheWayTowardsDown) {
+  using physics::Quat;
+  const Quat down = fetch::kGripperDown.normalized();
+  for (const std::string& backend : physics::backend_names()) {
+    EnvOptions options;
+    options.backend = backend;
+    auto env = make_env("FetchPush-v1", options);
+    const int gripper = env->world().scene().articulations[0].require_link("gripper_link");
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> uniform(-1, 1);
+    int tilted = 0;
+    for (int episode = 0; episode < 2; ++episode) {
+      env->reset(7 + episode);
+      for (int t = 0; t < env->spec().max_episode_steps; ++t) {
+        const Quat before = env->world().frame_pose(physics::FrameRef::of_link(0, gripper)).orientation;
+        if (backend == "mujoco") {
+          EXPECT_GT(before.coeffs().dot(down.coeffs()), 0.7) << "MuJoCo's own hemisphere";
+        }
+        Vector action(4);
+        for (int k = 0; k < 4; ++k) action[k] = uniform(rng);
+        const StepResult r = env->step(action);
+        const Quat target = env->world().weld_target(0).orientation;
+        const double tilt = before.angularDistance(down);
+        if (tilt < 1e-5) continue;
+        ++tilted;
+        const double pulled = 2 * std::atan2(std::sin(tilt / 2), std::cos(tilt / 2) + std::sqrt(2.0));
+        EXPECT_NEAR(target.angularDistance(down), pulled, 1e-9) << backend << ", step " << t;
+        EXPECT_NEAR(target.angularDistance(before), tilt - pulled, 1e-9) << backend << ", step " << t;
+        if (r.terminated || r.truncated) break;
+      }
+    }
+    EXPECT_GT(tilted, 50) << backend << ": the gripper never tilted, so nothing was tested";
+  }
 }
 
 class FetchParity : public ::testing::TestWithParam<std::string> {
