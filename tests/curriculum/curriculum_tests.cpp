@@ -368,7 +368,8 @@ INSTANTIATE_TEST_SUITE_P(Methods, CurriculumResume, ::testing::Values("vds-r", "
 
 // data/vdiff-r-v2 is a vdiff-r run of version-2 checkpoints, written by the code in which the agent
 // kept VDIFF's lagged critics (236fc8d, with the Bullet backend's armature on the joints' diagonal,
-// implicit damping and Fetch's 20 solver iterations applied to it, so that its physics is this
+// implicit damping, Fetch's 20 solver iterations and its weld target from down's side of the
+// gripper's quaternion applied to it, so that its physics is this
 // build's; its default -march=native build: goalbench train --task FetchReach-v1 --steps 200 --seed 4
 // --batch-size 32 --eval-every 100 --eval-episodes 2 --hidden 16 16 --buffer 1000 --method vdiff-r
 // --resample-every 10 --candidates 50 --fit-rate 2 --alp-after 2; F = 2 synced the lag in the last
