@@ -184,10 +184,14 @@ FetchReference::FetchReference(const FetchReferenceConfig& config) : impl_(std::
   if (s.welds.empty()) s.fail("no mocap weld");
 
   // _env_setup.
-  const double slides[3] = {p.base_slide_x, tasks::fetch::kBaseSlideY, 0.0};
-  s.set_joint_qpos("robot0:slide0", &slides[0], 1);
-  s.set_joint_qpos("robot0:slide1", &slides[1], 1);
-  s.set_joint_qpos("robot0:slide2", &slides[2], 1);
+  // A model without the base's slides (a copy with the base fixed, for experiments on the model,
+  // docs/results.md "FetchPush's learning speed") keeps its base where the model puts it.
+  if (mj_name2id(m, mjOBJ_JOINT, "robot0:slide0") >= 0) {
+    const double slides[3] = {p.base_slide_x, tasks::fetch::kBaseSlideY, 0.0};
+    s.set_joint_qpos("robot0:slide0", &slides[0], 1);
+    s.set_joint_qpos("robot0:slide1", &slides[1], 1);
+    s.set_joint_qpos("robot0:slide2", &slides[2], 1);
+  }
   if (p.has_object) {
     Eigen::Matrix<double, 7, 1> object_qpos;  // upright at its start
     object_qpos << p.object_start, 1.0, 0.0, 0.0, 0.0;

@@ -53,8 +53,15 @@ FetchConfig reach_config() {
   return config_of("FetchReach-v1", "Fetch arm: move the gripper to a goal in the air (Gymnasium-Robotics FetchReach-v1)");
 }
 
+// The reference's block after its settling, 0.424702 m, against the 0.424784 where it comes to rest
+// (FetchReference, 15 zero-action steps; the test Fetch.AnUntouchedBlockRisesByWhatTheReferencesSettlingLeft).
+constexpr double kBlockStartBelowRest = 0.082e-3;
+
 FetchConfig push_config() {
-  return config_of("FetchPush-v1", "Fetch arm, gripper blocked: push a 5 cm block to a goal on the table (FetchPush-v1)");
+  FetchConfig c =
+      config_of("FetchPush-v1", "Fetch arm, gripper blocked: push a 5 cm block to a goal on the table (FetchPush-v1)");
+  c.object_start_below_rest = kBlockStartBelowRest;
+  return c;
 }
 
 FetchConfig slide_config() {
@@ -65,9 +72,11 @@ FetchConfig slide_config() {
 }
 
 FetchConfig pick_and_place_config() {
-  return config_of("FetchPickAndPlace-v1",
-                   "Fetch arm with fingers: carry a 5 cm block to a goal on the table or up to 45 cm above it "
-                   "(FetchPickAndPlace-v1)");
+  FetchConfig c = config_of("FetchPickAndPlace-v1",
+                            "Fetch arm with fingers: carry a 5 cm block to a goal on the table or up to 45 cm above it "
+                            "(FetchPickAndPlace-v1)");
+  c.object_start_below_rest = kBlockStartBelowRest;
+  return c;
 }
 
 namespace {
@@ -174,7 +183,8 @@ physics::Scene FetchEnv::build_scene() const {
     const double mass = 2.0;
     object.inertial.mass = mass;
     // Placed resting on the table (the reference drops it from inside the table top and lets the
-    // settling push it out; resting is where it ends).
+    // settling push it out, all but object_start_below_rest of the way, which settle_initial_state
+    // puts back).
     if (config_.puck) {
       const double r = 0.025, h = 0.02;
       object.collision.push_back(make_shape(ShapeType::Cylinder, Vec3(r, h, 1), slippery, object_rgba, "object0"));
@@ -231,6 +241,12 @@ void FetchEnv::settle_initial_state() {
   for (int i = 0; i < 10; ++i) {
     world().step(kSubsteps);
     after_physics();  // the reference's blocked fingers, with their armature of 100, never move
+  }
+  if (object_ >= 0 && config_.object_start_below_rest > 0) {
+    // Settled at rest here; where the reference's settling leaves its block (FetchConfig).
+    Pose pose = world().frame_pose(FrameRef::of_body(object_));
+    pose.position.z() -= config_.object_start_below_rest;
+    world().set_body_state(object_, pose, physics::Twist{});
   }
   initial_gripper_ = grip_position();
   if (object_ >= 0) height_offset_ = world().frame_pose(FrameRef::of_body(object_)).position.z();

@@ -13,6 +13,12 @@ namespace goalbench::tasks::fetch {
 struct FetchConfig : FetchParams {
   std::string details;  // what the task asks, for `goalbench list --details`
   bool puck = false;    // Slide: a cylinder on a long low-friction table
+  // How far below its resting height the object begins each episode (m). The reference puts its
+  // block at initial_qpos' z = 0.4, half inside the table, and its ten settling steps leave it
+  // 0.082 mm short of where it rests, still rising (Push, PickAndPlace; Slide's puck starts at
+  // rest). So an episode the robot never touches has its block rise by that much, which is all the
+  // energy-based replay of the suite's recipe sees of it: docs/results.md, "FetchPush's learning speed".
+  double object_start_below_rest = 0.0;
 };
 
 FetchConfig reach_config();

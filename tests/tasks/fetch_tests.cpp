@@ -2,6 +2,7 @@
 // the reference MJCF stepped in MuJoCo.
 #include "../../tasks/fetch/fetch.hpp"
 #include "goalbench/reference/fetch_reference.hpp"
+#include "goalbench/reference/reference_env.hpp"
 #include "goalbench/tasks/registry.hpp"
 #include "expert_rate.hpp"
 #include "../reference_assets.hpp"
@@ -221,6 +222,44 @@ TEST(Fetch, TheWeldTargetPullsTheGripperPartOfTheWayTowardsDown) {
   }
 }
 
+// The object's rise over an episode the robot never touches (zero actions; the block starts at
+// least 10 cm from the gripper), from its height at the reset.
+double untouched_object_rise(Env& env, std::uint64_t seed, double* largest_fall) {
+  const Observation start = env.reset(seed);
+  double previous = start.achieved_goal.z();
+  *largest_fall = 0;
+  Observation obs = start;
+  for (int t = 0; t < env.spec().max_episode_steps; ++t) {
+    obs = env.step(Vector::Zero(4)).observation;
+    *largest_fall = std::max(*largest_fall, previous - obs.achieved_goal.z());
+    previous = obs.achieved_goal.z();
+  }
+  return obs.achieved_goal.z() - start.achieved_goal.z();
+}
+
+// The reference's block starts each episode 0.082 mm short of where it rests and rises to it
+// (FetchConfig::object_start_below_rest; measured on FetchReference, 0.424702 -> 0.424784 m), so an
+// untouched episode's block gains 9.81 x 0.082e-3 = 8.0e-4 J/kg of potential energy, which is what
+// energy-based replay weighs it by (docs/results.md, "FetchPush's learning speed"): resting at the
+// start, as ours did, it gains nothing and is never replayed. (Slide's puck starts at rest there and
+// sinks by some micrometres, here too, which gives no energy.)
+TEST(Fetch, AnUntouchedBlockRisesByWhatTheReferencesSettlingLeft) {
+  for (const std::string& backend : physics::backend_names()) {
+    for (const std::string task : {"FetchPush-v1", "FetchPickAndPlace-v1"}) {
+      EnvOptions options;
+      options.backend = backend;
+      auto env = make_env(task, options);
+      const double expected = 0.082e-3;
+      for (std::uint64_t seed : {3u, 4u, 5u}) {
+        double fall = 0;
+        const double rise = untouched_object_rise(*env, seed, &fall);
+        EXPECT_NEAR(rise, expected, 0.008e-3) << task << " on " << backend << ", seed " << seed;
+        EXPECT_LT(fall, 1e-6) << task << " on " << backend << ", seed " << seed << ": the object sank on its way";
+      }
+    }
+  }
+}
+
 class FetchParity : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
@@ -241,6 +280,20 @@ TEST_P(FetchParity, InitialGripperPositionMatchesTheReference) {
     const double error = (fetch.initial_gripper_position() - ref.initial_gripper_xpos()).norm();
     EXPECT_LT(error, 0.005) << backend << ": ours " << fetch.initial_gripper_position().transpose() << " reference "
                             << ref.initial_gripper_xpos().transpose();
+  }
+}
+
+// The same rise on the original model, against ours on every backend (Push and PickAndPlace).
+TEST_P(FetchParity, AnUntouchedObjectRisesAsTheReferencesDoes) {
+  if (GetParam() == "FetchReach-v1" || GetParam() == "FetchSlide-v1") GTEST_SKIP() << "no block (Slide's puck starts at rest)";
+  auto ref = reference::make_reference_env(GetParam(), EnvOptions{}, kReference);
+  double fall = 0;
+  const double reference_rise = untouched_object_rise(*ref, 3, &fall);
+  for (const std::string& backend : physics::backend_names()) {
+    EnvOptions options;
+    options.backend = backend;
+    auto env = make_env(GetParam(), options);
+    EXPECT_NEAR(untouched_object_rise(*env, 3, &fall), reference_rise, 0.01e-3) << backend;
   }
 }
 
