@@ -37,6 +37,10 @@ target_include_directories(goalbench_mujoco_box_depth SYSTEM PRIVATE ${MUJOCO_IN
 target_link_libraries(goalbench_mujoco_box_depth PRIVATE ${MUJOCO_LIBRARY})
 target_compile_features(goalbench_mujoco_box_depth PRIVATE cxx_std_20)
 
+# A task's scene as the MJCF our MuJoCo backend loads (for bench/fetch_scene_as_reference.py).
+add_executable(goalbench_scene_mjcf scene_mjcf.cpp)
+target_link_libraries(goalbench_scene_mjcf PRIVATE goalbench_tasks)
+
 # ---- Microbenchmarks (Google Benchmark, GOALBENCH_BENCH) ------------------------------------
 # Reserved for the lead; add the benchmark targets below this line.
 if(GOALBENCH_BENCH)
