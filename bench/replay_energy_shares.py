@@ -2,7 +2,7 @@
 """How energy-based replay shares its draws among episodes of random actions (issue 22, item 4).
 
 The suite's recipe replays an episode with probability proportional to its trajectory energy
-(Zhao & Tresp 2018; learner/include/goalbench/learner/replay_buffer.hpp): the sum over steps of the
+(Zhao & Tresp 2018; learner/include/goalbench/learner/replay_buffer.hpp, goalbench.trajectory_energy): the sum over steps of the
 energy the achieved goal (the object, unit mass) gained, E_t = 9.81 (z_t - z_0) + |p_t - p_{t-1}|^2 /
 (2 dt^2), each step's gain clipped to [0, clip]. An episode whose object never moves has energy 0 and
 is never drawn. This plays uniform random actions from fixed seeds on each backend and prints the
@@ -18,16 +18,6 @@ import numpy as np
 import goalbench
 
 DT = 0.04      # the Fetch tasks' control step (s)
-CLIP = 0.5     # the learner's energy_clip default
-
-
-def trajectory_energy(achieved, dt=DT, clip=CLIP):
-    energy, previous = 0.0, 0.0
-    for t in range(1, len(achieved)):
-        current = 9.81 * (achieved[t][2] - achieved[0][2]) + np.sum((achieved[t] - achieved[t - 1]) ** 2) / (2 * dt * dt)
-        energy += min(max(current - previous, 0.0), clip)
-        previous = current
-    return energy
 
 
 def main():
@@ -52,7 +42,7 @@ def main():
             for _ in range(env.max_episode_steps):
                 obs = env.step(rng.uniform(-1, 1, env.action_space.shape))[0]
                 achieved.append(obs["achieved_goal"].copy())
-            energies.append(trajectory_energy(np.array(achieved)))
+            energies.append(goalbench.trajectory_energy(np.array(achieved), DT))  # the learner's, clip 0.5
             moved.append(np.linalg.norm(achieved[-1] - achieved[0]))
         energies, moved = np.array(energies), np.array(moved)
         total = energies.sum()

@@ -17,7 +17,7 @@ if any(f.startswith("libgoalbench_") and f.endswith(".so") for f in _os.listdir(
     _os.environ.setdefault("GOALBENCH_PLUGIN_DIR", _here)
 
 from . import _core  # noqa: E402
-from ._core import EnvState, GoalSpace, Policy, goal_space  # noqa: E402
+from ._core import EnvState, GoalSpace, Policy, goal_space, trajectory_energy  # noqa: E402
 from ._env import EnvSpec, GoalEnv, backends, list_tasks, make, register_all  # noqa: E402
 from ._learner import TrainError, load_policy, policy, train, train_options  # noqa: E402
 from ._spaces import HAVE_GYMNASIUM  # noqa: E402
@@ -40,5 +40,6 @@ __all__ = [
     "register_all",
     "train",
     "train_options",
+    "trajectory_energy",
     "VectorEnv",
 ]

@@ -4,6 +4,7 @@
 
 #include "goalbench/cli/cli.hpp"
 #include "goalbench/curriculum/curriculum.hpp"
+#include "goalbench/learner/replay_buffer.hpp"
 #include "goalbench/learner/trainer.hpp"
 #include "goalbench/tasks/registry.hpp"
 
@@ -153,6 +154,24 @@ void bind_learner(py::module_& m) {
       },
       py::arg("run_dir"));
 
+  m.def(
+      "trajectory_energy",
+      [](const py::handle& achieved_goals, double dt, double clip) {
+        const DoubleArray a = as_double_array(achieved_goals, "trajectory_energy: achieved_goals");
+        if (a.ndim() != 2 || a.shape(0) < 1)
+          throw py::value_error("trajectory_energy: achieved_goals has shape " + shape_text(a) +
+                                ", it takes (steps + 1, goal_dim)");
+        if (!(dt > 0) || !(clip >= 0)) throw py::value_error("trajectory_energy: dt must be > 0 and clip >= 0");
+        const Eigen::Map<const learner::RowMatrix> goals(a.data(), a.shape(0), a.shape(1));
+        try {
+          return learner::trajectory_energy(goals, dt, clip);
+        } catch (const std::invalid_argument& e) {
+          throw py::value_error(std::string("trajectory_energy: ") + e.what());
+        }
+      },
+      py::arg("achieved_goals"), py::arg("dt"), py::arg("clip") = 0.5,
+      "Energy-based replay's priority of an episode (learner/replay_buffer.hpp): the energy its "
+      "achieved goals, (steps + 1) x goal_dim with a position first, gained at each step, clipped to [0, clip]");
   m.def(
       "train_option_table",
       [] {

@@ -18,7 +18,8 @@ if(GOALBENCH_SANITIZE)
   list(APPEND goalbench_python_test_env "LD_PRELOAD=${goalbench_libasan} ${goalbench_libubsan}"
        "ASAN_OPTIONS=halt_on_error=1:detect_leaks=0:print_stacktrace=1")
 endif()
-set(files test_contract test_check_env test_her test_errors test_vector test_train test_docs test_reference test_gymnasium)
+set(files test_contract test_check_env test_her test_errors test_vector test_train test_docs test_reference test_gymnasium
+          test_replay_energy)
 foreach(file ${files})
   add_test(NAME python.${file}
     COMMAND ${Python_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/${file}.py)
